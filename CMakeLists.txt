@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(pmtok VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Progressive-mesh token sequences for mesh generative models")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PMTOK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PMTOK_BUILD_BENCH "Build the Google Benchmark harness" ON)
+option(PMTOK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(PMTOK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CGAL REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# ---- the library -------------------------------------------------------------------------------
+file(GLOB_RECURSE PMTOK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pmtok ${PMTOK_SOURCES})
+add_library(pmtok::pmtok ALIAS pmtok)
+target_include_directories(pmtok
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(pmtok PUBLIC cxx_std_17)
+target_compile_options(pmtok PRIVATE -Wall -Wextra)
+target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL_DISABLE_GMP=1)
+target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen Threads::Threads)
+set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- the command-line tool ---------------------------------------------------------------------
+find_package(CLI11 REQUIRED)
+file(GLOB PMTOK_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+add_executable(pmtok_cli ${PMTOK_TOOL_SOURCES})
+set_target_properties(pmtok_cli PROPERTIES OUTPUT_NAME pmtok)
+target_compile_options(pmtok_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(pmtok_cli PRIVATE PMTOK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pmtok_cli PRIVATE pmtok CLI11::CLI11 Threads::Threads)
+
+# ---- install and package config ----------------------------------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS pmtok pmtok_cli EXPORT pmtokTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/pmtok DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pmtokTargets NAMESPACE pmtok:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pmtok)
+configure_package_config_file(cmake/pmtokConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pmtok)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pmtokConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pmtok)
+
+# ---- tests -------------------------------------------------------------------------------------
+if(PMTOK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PMTOK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,94 @@
+// From a triangle soup to the input every later stage relies on: a quantized mesh with unique
+// positions that is an oriented 2-manifold (boundaries and any number of components allowed).
+//
+//   normalize -> quantize -> clean (merge, drop degenerate/duplicate faces, drop unreferenced
+//   vertices) -> validate (manifold edges and vertices; orient each component consistently)
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "pmtok/types.hpp"
+
+namespace pmtok {
+
+constexpr uint32_t kMinBins = 2;
+constexpr uint32_t kMaxBins = 65531;  // bins + 5 special tokens must fit 16-bit token ids
+
+// Why a mesh cannot be used. `none` means accepted.
+enum class Rejection {
+    none,
+    unreadable,           // the file could not be read (set by callers that read files)
+    empty,                // no faces (before or after cleaning)
+    non_finite,           // a NaN or infinite coordinate in a referenced vertex
+    degenerate_bounds,    // all referenced vertices at one point
+    non_manifold_edge,    // an edge shared by more than two faces
+    non_manifold_vertex,  // the faces around a vertex form more than one fan (bow-tie)
+    non_orientable,       // a component that cannot be oriented consistently (e.g. a Moebius strip)
+};
+const char* to_string(Rejection reason);
+
+// Axis-aligned bounds of the referenced vertices.
+struct Bounds {
+    Vec3 min{0, 0, 0};
+    Vec3 max{0, 0, 0};
+};
+
+// Centers the bounding box at the origin and scales uniformly so the largest extent spans [-1, 1]:
+//   p' = (p - (min + max) / 2) * 2 / max_extent
+// Precondition: finite bounds with max_extent > 0.
+void normalize(Mesh& mesh, const Bounds& bounds);
+
+// q = clamp(floor((p' + 1) / 2 * bins), 0, bins - 1), on normalized coordinates.
+uint16_t quantize_coordinate(double normalized, uint32_t bins);
+// The centre of grid cell q in [-1, 1]: (q + 0.5) / bins * 2 - 1.
+double dequantize_coordinate(uint16_t q, uint32_t bins);
+// Quantizes every position (which must already be normalized); faces are copied unchanged.
+QuantizedMesh quantize(const Mesh& normalized, uint32_t bins);
+// The mesh with every grid point replaced by its cell centre in [-1, 1].
+Mesh dequantize(const QuantizedMesh& mesh);
+
+// What cleaning and validation did and found.
+struct CleanReport {
+    size_t vertices_in = 0, faces_in = 0;
+    size_t vertices_merged = 0;         // vertices that shared a quantized position with another
+    size_t degenerate_faces = 0;        // faces dropped because two corners became one vertex
+    size_t duplicate_faces = 0;         // faces dropped as an exact repeat (same cyclic order)
+    size_t opposite_faces = 0;          // faces dropped as a reversed repeat of an earlier face
+    size_t unreferenced_vertices = 0;   // vertices dropped because no face uses them
+    size_t faces_flipped = 0;           // faces reversed to make orientation consistent
+    size_t vertices_out = 0, faces_out = 0;
+    size_t components = 0;              // edge-connected components
+    size_t boundary_edges = 0;
+    size_t boundary_loops = 0;
+    long euler_characteristic = 0;      // V - E + F of the result
+};
+
+struct PrepareOptions {
+    uint32_t bins = 128;
+};
+
+struct Prepared {
+    Rejection rejection = Rejection::none;
+    std::string detail;   // for a rejection: what and where (e.g. which edge)
+    QuantizedMesh mesh;   // valid when accepted()
+    CleanReport report;
+    bool accepted() const { return rejection == Rejection::none; }
+};
+
+// normalize + quantize + clean + validate. Throws pmtok::Error(invalid_argument) for bins outside
+// [kMinBins, kMaxBins] or a face index outside the positions; a mesh that is merely unusable is a
+// rejection in the result, not an exception.
+Prepared prepare(const Mesh& mesh, const PrepareOptions& options = {});
+
+// The cleaning and validation steps alone, for a mesh already on the grid. The input's faces must
+// index its positions. Duplicate positions are merged; the result has unique positions, no unused
+// vertices, and (when accepted) consistently oriented manifold faces.
+Prepared clean(const QuantizedMesh& mesh);
+
+// Checks without changing anything: unique positions, every index valid, no degenerate or repeated
+// face, manifold edges and vertices, consistent orientation. Returns none or the first problem found.
+Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail = nullptr);
+
+}  // namespace pmtok

@@ -1,0 +1,104 @@
+// Progressive meshes: a base mesh M0 plus the vertex splits that undo a chain of half-edge
+// collapses, so replaying the first k splits gives the mesh at level k and replaying all of them
+// gives the input exactly. The split convention is specified in docs/format.md.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pmtok/types.hpp"
+
+namespace pmtok {
+
+// One vertex split (s, l, r, t), by positions. Applied to M_k it creates vertex t and the faces
+// (t, s, l) and (s, t, r); a missing side (has_l / has_r false, "nil") has no face. Never both nil.
+struct VSplit {
+    GridPoint s{}, l{}, r{}, t{};
+    bool has_l = true, has_r = true;
+    bool is_boundary() const { return !has_l || !has_r; }
+    bool operator==(const VSplit& o) const {
+        return s == o.s && t == o.t && has_l == o.has_l && has_r == o.has_r && (!has_l || l == o.l) &&
+               (!has_r || r == o.r);
+    }
+};
+
+struct ProgressiveMesh {
+    QuantizedMesh base;          // M0
+    std::vector<VSplit> splits;  // splits[0] refines M0 into M1 (it undoes the last collapse)
+};
+
+enum class Engine {
+    fast,  // pmtok's own collapse loop (default)
+    cgal,  // CGAL's Surface_mesh_simplification::edge_collapse, as the reference implementation runs it
+};
+const char* to_string(Engine engine);
+// "fast" or "cgal"; throws pmtok::Error(invalid_argument) otherwise.
+Engine engine_from_string(const std::string& name);
+
+// What simplification saw, for reports.
+struct SimplifyReport {
+    size_t collapses = 0;
+    size_t rejected_by_topology = 0;  // candidate collapses refused by the link condition / size limits
+    size_t rejected_by_geometry = 0;  // refused because a face would flip or lose all area
+};
+
+// Collapses `mesh` to the coarsest mesh reachable by valid half-edge collapses, recording one split
+// per collapse. Precondition: `mesh` is an oriented 2-manifold with unique positions and no unused
+// vertices (what prepare() accepts); otherwise pmtok::Error(invalid_argument) is thrown.
+ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine = Engine::fast,
+                         SimplifyReport* report = nullptr);
+
+// Why a split cannot be applied to the current mesh.
+enum class SplitError {
+    none,
+    s_not_vertex,      // no vertex at s
+    l_not_neighbor,    // l is not a neighbour of s
+    r_not_neighbor,    // r is not a neighbour of s
+    l_equals_r,
+    both_nil,
+    nil_at_interior,   // l or r is nil but s is not a boundary vertex
+    t_occupied,        // a vertex already sits at t
+};
+const char* to_string(SplitError error);
+
+// Replays a progressive mesh level by level. Level k is M0 refined by splits[0..k). Each step costs
+// time proportional to the degree of the split vertex, not to the mesh size.
+class LodCursor {
+public:
+    // Starts at level 0. Throws pmtok::Error(invalid_argument) when the base is not a valid oriented
+    // manifold with unique positions.
+    explicit LodCursor(ProgressiveMesh mesh);
+    ~LodCursor();
+    LodCursor(LodCursor&&) noexcept;
+    LodCursor& operator=(LodCursor&&) noexcept;
+
+    size_t level() const;
+    size_t levels() const;  // number of splits: the finest level
+    // Applies the next split; false at the finest level. Throws pmtok::Error(invalid_sequence) when
+    // the split is invalid for the current mesh (the mesh is then unchanged).
+    bool refine();
+    bool coarsen();  // undoes the last split; false at level 0
+    void seek(size_t level);  // clamps to levels()
+
+    // The current mesh. Vertices are numbered M0's first, then t of each split in order; faces are
+    // oriented. Valid until the next step.
+    const std::vector<GridPoint>& positions() const;
+    const std::vector<Triangle>& faces() const;
+    QuantizedMesh mesh() const;
+    const ProgressiveMesh& progressive() const;
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// Replays every split; the finest mesh. Throws like LodCursor::refine.
+QuantizedMesh reconstruct(const ProgressiveMesh& mesh, size_t level = size_t(-1));
+
+// Equality of two meshes as sets of oriented faces over positions (face order, vertex order and the
+// starting corner of each face do not matter). bins must agree.
+bool same_mesh(const QuantizedMesh& a, const QuantizedMesh& b);
+
+}  // namespace pmtok

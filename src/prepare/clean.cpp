@@ -1,0 +1,215 @@
+#include <algorithm>
+#include <cmath>
+
+#include "pmtok/error.hpp"
+#include "pmtok/prepare.hpp"
+#include "prepare/topology.hpp"
+#include "util/flat_map.hpp"
+
+namespace pmtok {
+
+const char* to_string(Rejection reason) {
+    switch (reason) {
+        case Rejection::none: return "none";
+        case Rejection::unreadable: return "unreadable";
+        case Rejection::empty: return "empty";
+        case Rejection::non_finite: return "non_finite";
+        case Rejection::degenerate_bounds: return "degenerate_bounds";
+        case Rejection::non_manifold_edge: return "non_manifold_edge";
+        case Rejection::non_manifold_vertex: return "non_manifold_vertex";
+        case Rejection::non_orientable: return "non_orientable";
+    }
+    return "unknown";
+}
+
+namespace {
+
+Prepared reject(Prepared&& p, Rejection why, std::string detail) {
+    p.rejection = why;
+    p.detail = std::move(detail);
+    p.mesh.positions.clear();
+    p.mesh.faces.clear();
+    return std::move(p);
+}
+
+// A face key independent of the starting corner: rotate so the smallest index comes first.
+Triangle rotate_min_first(const Triangle& t) {
+    if (t[1] < t[0] && t[1] < t[2]) return {t[1], t[2], t[0]};
+    if (t[2] < t[0] && t[2] < t[1]) return {t[2], t[0], t[1]};
+    return t;
+}
+uint64_t key3(uint32_t a, uint32_t b, uint32_t c) { return (uint64_t(a) << 42) ^ (uint64_t(b) << 21) ^ c; }
+
+void check_indices(const std::vector<Triangle>& faces, size_t vertex_count) {
+    for (size_t f = 0; f < faces.size(); ++f)
+        for (uint32_t v : faces[f])
+            if (v >= vertex_count)
+                throw Error(ErrorKind::invalid_argument, "face " + std::to_string(f) + " uses vertex " +
+                                                             std::to_string(v) + " of " +
+                                                             std::to_string(vertex_count));
+}
+
+}  // namespace
+
+Prepared clean(const QuantizedMesh& in) {
+    check_indices(in.faces, in.positions.size());
+    Prepared out;
+    CleanReport& r = out.report;
+    r.vertices_in = in.positions.size();
+    r.faces_in = in.faces.size();
+    out.mesh.bins = in.bins;
+    if (in.faces.empty()) return reject(std::move(out), Rejection::empty, "the mesh has no faces");
+
+    // 1. One vertex per distinct quantized position among the referenced vertices, numbered in
+    //    order of first use so the result does not depend on unreferenced vertices.
+    std::vector<uint32_t> remap(in.positions.size(), topology::kNone);
+    FlatMap64<uint32_t> by_position(in.faces.size());
+    std::vector<GridPoint>& positions = out.mesh.positions;
+    size_t referenced = 0;
+    std::vector<Triangle> faces;
+    faces.reserve(in.faces.size());
+    for (const Triangle& f : in.faces) {
+        Triangle g;
+        for (int c = 0; c < 3; ++c) {
+            uint32_t& m = remap[f[c]];
+            if (m == topology::kNone) {
+                ++referenced;
+                auto [slot, fresh] = by_position.insert(pack(in.positions[f[c]]), uint32_t(positions.size()));
+                if (fresh) positions.push_back(in.positions[f[c]]);
+                m = *slot;
+            }
+            g[c] = m;
+        }
+        // 2. Faces whose corners merged are gone.
+        if (g[0] == g[1] || g[1] == g[2] || g[2] == g[0]) {
+            ++r.degenerate_faces;
+            continue;
+        }
+        faces.push_back(g);
+    }
+    r.vertices_merged = referenced - positions.size();
+
+    // 3. Repeated faces: the first occurrence wins. A reversed repeat (same three vertices, opposite
+    //    orientation) would make a two-sided sheet whose edges then carry more than two faces; the
+    //    later one is dropped and counted as opposite.
+    {
+        FlatMap64<uint8_t> seen(faces.size());  // value: 0 = stored as given, 1 = stored reversed
+        size_t kept = 0;
+        for (const Triangle& f : faces) {
+            const Triangle rot = rotate_min_first(f);
+            const bool ascending = rot[1] < rot[2];
+            const uint64_t k = ascending ? key3(rot[0], rot[1], rot[2]) : key3(rot[0], rot[2], rot[1]);
+            auto [slot, fresh] = seen.insert(k, uint8_t(ascending ? 0 : 1));
+            if (!fresh) {
+                (*slot == (ascending ? 0 : 1) ? r.duplicate_faces : r.opposite_faces)++;
+                continue;
+            }
+            faces[kept++] = f;
+        }
+        faces.resize(kept);
+    }
+
+    // 4. Drop vertices no remaining face uses.
+    {
+        std::vector<uint32_t> compact(positions.size(), topology::kNone);
+        std::vector<GridPoint> used;
+        used.reserve(positions.size());
+        for (Triangle& f : faces)
+            for (uint32_t& v : f) {
+                if (compact[v] == topology::kNone) {
+                    compact[v] = uint32_t(used.size());
+                    used.push_back(positions[v]);
+                }
+                v = compact[v];
+            }
+        positions.swap(used);
+    }
+    r.unreferenced_vertices = r.vertices_in - r.vertices_merged - positions.size();
+    r.vertices_out = positions.size();
+    r.faces_out = faces.size();
+    if (faces.empty()) return reject(std::move(out), Rejection::empty, "no face is left after cleaning");
+
+    // 5. Manifold edges and vertices, then orientation.
+    topology::Adjacency adj;
+    std::string detail;
+    Rejection why = topology::build_adjacency(faces, adj, &positions, &detail);
+    if (why == Rejection::none) why = topology::check_vertex_fans(faces, positions.size(), adj, &positions, &detail);
+    if (why == Rejection::none) why = topology::orient(faces, adj, &r.faces_flipped, &r.components, &positions, &detail);
+    if (why != Rejection::none) return reject(std::move(out), why, detail);
+    r.boundary_edges = adj.boundary_edges;
+    r.boundary_loops = topology::count_boundary_loops(faces, adj);
+    r.euler_characteristic = long(positions.size()) - long(adj.edges) + long(faces.size());
+    out.mesh.faces = std::move(faces);
+    return out;
+}
+
+Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
+    if (options.bins < kMinBins || options.bins > kMaxBins)
+        throw Error(ErrorKind::invalid_argument, "bins must be in [" + std::to_string(kMinBins) + ", " +
+                                                     std::to_string(kMaxBins) + "], got " +
+                                                     std::to_string(options.bins));
+    check_indices(mesh.faces, mesh.positions.size());
+    Prepared early;
+    early.report.vertices_in = mesh.positions.size();
+    early.report.faces_in = mesh.faces.size();
+    early.mesh.bins = options.bins;
+    if (mesh.faces.empty()) return reject(std::move(early), Rejection::empty, "the mesh has no faces");
+
+    // Bounds of the referenced vertices only: stray vertices in a file must not move the grid.
+    std::vector<uint8_t> used(mesh.positions.size(), 0);
+    for (const Triangle& f : mesh.faces)
+        for (uint32_t v : f) used[v] = 1;
+    Bounds b;
+    bool first = true;
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        if (!used[i]) continue;
+        const Vec3& p = mesh.positions[i];
+        for (int a = 0; a < 3; ++a) {
+            if (!std::isfinite(p[a]))
+                return reject(std::move(early), Rejection::non_finite,
+                              "vertex " + std::to_string(i) + " has a non-finite coordinate");
+            b.min[a] = first ? p[a] : std::min(b.min[a], p[a]);
+            b.max[a] = first ? p[a] : std::max(b.max[a], p[a]);
+        }
+        first = false;
+    }
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) extent = std::max(extent, b.max[a] - b.min[a]);
+    if (!(extent > 0) || !std::isfinite(extent))
+        return reject(std::move(early), Rejection::degenerate_bounds,
+                      extent > 0 ? "the bounding box extent overflows" : "all vertices are at one point");
+
+    Mesh normalized = mesh;
+    normalize(normalized, b);
+    return clean(quantize(normalized, options.bins));
+}
+
+Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail) {
+    const size_t n = mesh.positions.size();
+    if (mesh.faces.empty()) {
+        if (detail) *detail = "the mesh has no faces";
+        return Rejection::empty;
+    }
+    FlatMap64<uint32_t> by_position(n);
+    for (uint32_t i = 0; i < n; ++i)
+        if (!by_position.insert(pack(mesh.positions[i]), i).second) {
+            if (detail) *detail = "position " + topology::describe(mesh.positions[i]) + " is used twice";
+            return Rejection::non_manifold_vertex;
+        }
+    check_indices(mesh.faces, n);
+    for (const Triangle& f : mesh.faces)
+        if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) {
+            if (detail) *detail = "a face repeats a vertex";
+            return Rejection::non_manifold_edge;
+        }
+    topology::Adjacency adj;
+    Rejection why = topology::build_adjacency(mesh.faces, adj, &mesh.positions, detail);
+    if (why == Rejection::none) why = topology::check_vertex_fans(mesh.faces, n, adj, &mesh.positions, detail);
+    if (why == Rejection::none && !topology::is_consistently_oriented(mesh.faces, adj)) {
+        if (detail) *detail = "two faces traverse a shared edge in the same direction";
+        why = Rejection::non_orientable;
+    }
+    return why;
+}
+
+}  // namespace pmtok

@@ -1,0 +1,44 @@
+// Edge adjacency and manifold checks on an indexed triangle list. Half-edge h = 3 * face + corner
+// runs from faces[f][corner] to faces[f][(corner + 1) % 3].
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pmtok/prepare.hpp"
+
+namespace pmtok::topology {
+
+constexpr uint32_t kNone = ~uint32_t(0);
+
+struct Adjacency {
+    std::vector<uint32_t> opposite;  // per half-edge: the other half-edge on its edge, or kNone
+    size_t edges = 0;
+    size_t boundary_edges = 0;
+};
+
+// Pairs half-edges by undirected edge. Fails with non_manifold_edge when an edge has > 2 faces.
+// `positions` (optional) only serves the detail message.
+Rejection build_adjacency(const std::vector<Triangle>& faces, Adjacency& adj,
+                          const std::vector<GridPoint>* positions, std::string* detail);
+
+// Every vertex's faces must form one fan. Needs build_adjacency's result; orientation may be mixed.
+Rejection check_vertex_fans(const std::vector<Triangle>& faces, size_t vertex_count, const Adjacency& adj,
+                            const std::vector<GridPoint>* positions, std::string* detail);
+
+// Orients each edge-connected component consistently, keeping the orientation most of its faces
+// already have (ties keep the orientation of its lowest-numbered face). Reverses faces in place
+// (a, b, c) -> (a, c, b) and updates adj. Fails with non_orientable, leaving faces unchanged.
+Rejection orient(std::vector<Triangle>& faces, Adjacency& adj, size_t* flipped, size_t* components,
+                 const std::vector<GridPoint>* positions, std::string* detail);
+
+// True when every interior edge is traversed in opposite directions by its two faces.
+bool is_consistently_oriented(const std::vector<Triangle>& faces, const Adjacency& adj);
+
+// Number of boundary cycles. Needs a manifold, consistently oriented mesh.
+size_t count_boundary_loops(const std::vector<Triangle>& faces, const Adjacency& adj);
+
+std::string describe(const GridPoint& p);
+
+}  // namespace pmtok::topology

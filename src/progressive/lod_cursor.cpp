@@ -1,0 +1,104 @@
+#include <algorithm>
+
+#include "pmtok/error.hpp"
+#include "pmtok/prepare.hpp"
+#include "pmtok/progressive.hpp"
+#include "progressive/replay.hpp"
+
+namespace pmtok {
+
+const char* to_string(SplitError error) {
+    switch (error) {
+        case SplitError::none: return "none";
+        case SplitError::s_not_vertex: return "s_not_vertex";
+        case SplitError::l_not_neighbor: return "l_not_neighbor";
+        case SplitError::r_not_neighbor: return "r_not_neighbor";
+        case SplitError::l_equals_r: return "l_equals_r";
+        case SplitError::both_nil: return "both_nil";
+        case SplitError::nil_at_interior: return "nil_at_interior";
+        case SplitError::t_occupied: return "t_occupied";
+    }
+    return "unknown";
+}
+
+struct LodCursor::State {
+    ProgressiveMesh pm;
+    ReplayMesh mesh;
+};
+
+LodCursor::LodCursor(ProgressiveMesh pm) : state_(std::make_unique<State>()) {
+    std::string detail;
+    if (check_oriented_manifold(pm.base, &detail) != Rejection::none)
+        throw Error(ErrorKind::invalid_argument, "invalid base mesh: " + detail);
+    state_->mesh = ReplayMesh(pm.base);
+    state_->pm = std::move(pm);
+}
+LodCursor::~LodCursor() = default;
+LodCursor::LodCursor(LodCursor&&) noexcept = default;
+LodCursor& LodCursor::operator=(LodCursor&&) noexcept = default;
+
+size_t LodCursor::level() const { return state_->mesh.applied(); }
+size_t LodCursor::levels() const { return state_->pm.splits.size(); }
+
+bool LodCursor::refine() {
+    const size_t k = level();
+    if (k >= levels()) return false;
+    const VSplit& v = state_->pm.splits[k];
+    ReplayMesh& m = state_->mesh;
+    const SplitError e = m.check(v);
+    if (e != SplitError::none)
+        throw Error(ErrorKind::invalid_sequence, "split " + std::to_string(k) + " is invalid: " + to_string(e));
+    m.apply(m.find(v.s), v.has_l ? m.find(v.l) : ReplayMesh::kNil, v.has_r ? m.find(v.r) : ReplayMesh::kNil, v.t);
+    return true;
+}
+
+bool LodCursor::coarsen() {
+    if (level() == 0) return false;
+    state_->mesh.undo();
+    return true;
+}
+
+void LodCursor::seek(size_t k) {
+    k = std::min(k, levels());
+    while (level() > k) coarsen();
+    while (level() < k) refine();
+}
+
+const std::vector<GridPoint>& LodCursor::positions() const { return state_->mesh.positions(); }
+const std::vector<Triangle>& LodCursor::faces() const { return state_->mesh.faces(); }
+const ProgressiveMesh& LodCursor::progressive() const { return state_->pm; }
+QuantizedMesh LodCursor::mesh() const {
+    return QuantizedMesh{state_->pm.base.bins, positions(), faces()};
+}
+
+QuantizedMesh reconstruct(const ProgressiveMesh& pm, size_t level) {
+    LodCursor cursor(pm);
+    cursor.seek(level);
+    return cursor.mesh();
+}
+
+namespace {
+
+// Faces as position triples, each rotated to start at its smallest position, then sorted.
+std::vector<std::array<GridPoint, 3>> canonical_faces(const QuantizedMesh& m) {
+    std::vector<std::array<GridPoint, 3>> out;
+    out.reserve(m.faces.size());
+    for (const Triangle& f : m.faces) {
+        std::array<GridPoint, 3> p{m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]};
+        const int first = int(std::min_element(p.begin(), p.end()) - p.begin());
+        std::rotate(p.begin(), p.begin() + first, p.end());
+        out.push_back(p);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace
+
+bool same_mesh(const QuantizedMesh& a, const QuantizedMesh& b) {
+    if (a.bins != b.bins || a.faces.size() != b.faces.size() || a.positions.size() != b.positions.size())
+        return false;
+    return canonical_faces(a) == canonical_faces(b);
+}
+
+}  // namespace pmtok

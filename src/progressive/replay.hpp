@@ -1,0 +1,66 @@
+// The mutable mesh behind LodCursor and the token decoder: vertices with their incident faces, a
+// position index, and apply/undo of vertex splits (docs/format.md gives the rule).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pmtok/progressive.hpp"
+#include "util/flat_map.hpp"
+
+namespace pmtok {
+
+class ReplayMesh {
+public:
+    static constexpr uint32_t kNil = ~uint32_t(0);
+
+    ReplayMesh() = default;
+    // Precondition: `base` is a valid oriented manifold with unique positions (checked by callers).
+    explicit ReplayMesh(const QuantizedMesh& base);
+
+    uint32_t bins() const { return bins_; }
+    const std::vector<GridPoint>& positions() const { return positions_; }
+    const std::vector<Triangle>& faces() const { return faces_; }
+    size_t applied() const { return undo_.size(); }
+
+    // The vertex at p, or kNil.
+    uint32_t find(const GridPoint& p) const {
+        const uint32_t* v = index_.find(pack(p));
+        return v ? *v : kNil;
+    }
+
+    // The ring of v: its neighbours in rotation order. For a boundary vertex it runs from the first to
+    // the last boundary neighbour and `boundary` is set.
+    void ring(uint32_t v, std::vector<uint32_t>& out, bool& boundary) const;
+
+    // Validates a split given by vertex ids (l / r may be kNil) and a new position t.
+    SplitError check(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) const;
+    SplitError check(const VSplit& split) const;
+    // Applies a split that check() accepted.
+    void apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t);
+    // Undoes the most recent split.
+    void undo();
+
+private:
+    struct Wedge {  // a face (a, v, b) seen from v
+        uint32_t a, b, face;
+    };
+    void wedges(uint32_t v, std::vector<Wedge>& out) const;
+    void add_face(const Triangle& f);
+    void remove_incidence(uint32_t v, uint32_t face);
+
+    struct Undo {
+        uint32_t s;
+        uint8_t added_faces;
+    };
+
+    uint32_t bins_ = 0;
+    std::vector<GridPoint> positions_;
+    std::vector<Triangle> faces_;
+    std::vector<std::vector<uint32_t>> incident_;  // faces around each vertex, unordered
+    FlatMap64<uint32_t> index_;
+    std::vector<Undo> undo_;
+    mutable std::vector<Wedge> scratch_;
+};
+
+}  // namespace pmtok

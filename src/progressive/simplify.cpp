@@ -1,0 +1,25 @@
+#include "pmtok/error.hpp"
+#include "pmtok/prepare.hpp"
+#include "progressive/engines.hpp"
+
+namespace pmtok {
+
+const char* to_string(Engine engine) { return engine == Engine::fast ? "fast" : "cgal"; }
+
+Engine engine_from_string(const std::string& name) {
+    if (name == "fast") return Engine::fast;
+    if (name == "cgal") return Engine::cgal;
+    throw Error(ErrorKind::invalid_argument, "unknown engine '" + name + "' (expected fast or cgal)");
+}
+
+ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine, SimplifyReport* report) {
+    std::string detail;
+    if (check_oriented_manifold(mesh, &detail) != Rejection::none)
+        throw Error(ErrorKind::invalid_argument, "simplify needs an oriented manifold mesh: " + detail);
+    SimplifyReport local;
+    SimplifyReport& r = report ? *report : local;
+    r = SimplifyReport{};
+    return engine == Engine::fast ? simplify_fast(mesh, r) : simplify_cgal(mesh, r);
+}
+
+}  // namespace pmtok

@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+find_package(OpenMesh REQUIRED CONFIG)
+
+file(GLOB PMTOK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(pmtok_tests ${PMTOK_TEST_SOURCES})
+target_compile_options(pmtok_tests PRIVATE -Wall -Wextra)
+target_include_directories(pmtok_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(pmtok_tests PRIVATE
+  PMTOK_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  PMTOK_CORPUS_DIR="${CMAKE_SOURCE_DIR}/../shared/corpus"
+  PMTOK_CLI="$<TARGET_FILE:pmtok_cli>")
+target_link_libraries(pmtok_tests PRIVATE pmtok GTest::gtest GTest::gtest_main OpenMeshCore
+                      CGAL::CGAL TinyGLTF::TinyGLTF Threads::Threads)
+add_dependencies(pmtok_tests pmtok_cli)
+include(GoogleTest)
+gtest_discover_tests(pmtok_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,226 @@
+#include <gtest/gtest.h>
+
+#include "generators.hpp"
+#include "mesh_checks.hpp"
+#include "pmtok/error.hpp"
+#include "pmtok/prepare.hpp"
+#include "pmtok/progressive.hpp"
+
+using namespace pmtok;
+
+namespace {
+
+QuantizedMesh prepared(const Mesh& m, uint32_t bins = 128) {
+    const Prepared p = prepare(m, {bins});
+    EXPECT_TRUE(p.accepted()) << p.detail;
+    return p.mesh;
+}
+
+using I3 = std::array<int64_t, 3>;
+I3 normal(const std::vector<GridPoint>& pos, const Triangle& f) {
+    I3 u, v;
+    for (int a = 0; a < 3; ++a) u[a] = int64_t(pos[f[1]][a]) - pos[f[0]][a], v[a] = int64_t(pos[f[2]][a]) - pos[f[0]][a];
+    return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+}
+__int128 dot(const I3& a, const I3& b) { return __int128(a[0]) * b[0] + __int128(a[1]) * b[1] + __int128(a[2]) * b[2]; }
+
+// Every property the progressive mesh promises, checked level by level.
+void expect_valid_progressive(const QuantizedMesh& input, Engine engine, size_t topology_samples = 8) {
+    const ProgressiveMesh pm = simplify(input, engine);
+    ASSERT_EQ(pm.base.positions.size() + pm.splits.size(), input.positions.size());
+    const auto topology = checks::component_topology(input);
+    LodCursor cursor(pm);
+    const size_t n = cursor.levels();
+    const size_t every = std::max<size_t>(1, n / topology_samples);
+    for (size_t k = 0;; ++k) {
+        const QuantizedMesh level = cursor.mesh();
+        std::string detail;
+        ASSERT_EQ(check_oriented_manifold(level, &detail), Rejection::none) << "level " << k << ": " << detail;
+        ASSERT_FALSE(checks::has_zero_area_face(level)) << "level " << k;
+        if (k % every == 0 || k == n) ASSERT_EQ(checks::component_topology(level), topology) << "level " << k;
+        if (k == n) break;
+        // Refine, check that moved faces kept their side, coarsen back to the identical mesh, refine again.
+        const std::vector<Triangle> before = cursor.faces();
+        const std::vector<GridPoint> positions_before = cursor.positions();
+        ASSERT_TRUE(cursor.refine());
+        for (size_t f = 0; f < before.size(); ++f)
+            if (before[f] != cursor.faces()[f])
+                ASSERT_GT(dot(normal(positions_before, before[f]), normal(cursor.positions(), cursor.faces()[f])), 0)
+                    << "split " << k << " flips face " << f;
+        ASSERT_TRUE(cursor.coarsen());
+        ASSERT_EQ(cursor.faces(), before) << "coarsen after refine at level " << k;
+        ASSERT_EQ(cursor.positions(), positions_before);
+        ASSERT_TRUE(cursor.refine());
+    }
+    EXPECT_TRUE(same_mesh(cursor.mesh(), input)) << "the finest level is not the input";
+    EXPECT_FALSE(cursor.refine());
+    cursor.seek(0);
+    EXPECT_TRUE(same_mesh(cursor.mesh(), pm.base));
+}
+
+size_t base_faces(const Mesh& m, Engine e) { return simplify(prepared(m), e).base.faces.size(); }
+
+class BothEngines : public ::testing::TestWithParam<Engine> {};
+
+}  // namespace
+
+TEST_P(BothEngines, OctahedronEndsAsTetrahedron) {
+    const ProgressiveMesh pm = simplify(prepared(gen::octahedron()), GetParam());
+    EXPECT_EQ(pm.base.faces.size(), 4u);
+    EXPECT_EQ(pm.splits.size(), 2u);
+    for (const VSplit& s : pm.splits) EXPECT_FALSE(s.is_boundary());
+}
+
+TEST_P(BothEngines, OpenFanEndsAsOneTriangle) {
+    const ProgressiveMesh pm = simplify(prepared(gen::open_fan(6)), GetParam());
+    EXPECT_EQ(pm.base.faces.size(), 1u);
+    size_t boundary = 0;
+    for (const VSplit& s : pm.splits) boundary += s.is_boundary();
+    EXPECT_GT(boundary, 0u);
+}
+
+TEST_P(BothEngines, TwoComponentsEndAsTetrahedronAndTriangle) {
+    EXPECT_EQ(base_faces(gen::combine(gen::octahedron(), gen::open_fan(5), {3, 0, 0}), GetParam()), 5u);
+}
+
+TEST_P(BothEngines, TorusCannotReachATetrahedron) {
+    const ProgressiveMesh pm = simplify(prepared(gen::torus(12, 8)), GetParam());
+    EXPECT_GT(pm.base.faces.size(), 4u);
+    EXPECT_EQ(checks::component_topology(pm.base), (std::vector<checks::ComponentTopology>{{0, 0}}));
+}
+
+TEST_P(BothEngines, ValidAtEveryLevelAndExact) {
+    for (const Mesh& m : {gen::octahedron(), gen::icosphere(2), gen::torus(16, 10), gen::grid(8), gen::open_fan(9),
+                          gen::combine(gen::icosphere(1), gen::grid(4), {3, 0, 0})}) {
+        SCOPED_TRACE(m.faces.size());
+        expect_valid_progressive(prepared(m), GetParam());
+    }
+}
+
+TEST_P(BothEngines, SphereReachesTetrahedronAtHighResolution) {
+    const ProgressiveMesh pm = simplify(prepared(gen::icosphere(3), 1024), GetParam());
+    EXPECT_EQ(pm.base.faces.size(), 4u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, BothEngines, ::testing::Values(Engine::fast, Engine::cgal),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+TEST(Engine, NamesRoundTrip) {
+    EXPECT_EQ(engine_from_string("fast"), Engine::fast);
+    EXPECT_EQ(engine_from_string("cgal"), Engine::cgal);
+    EXPECT_THROW(engine_from_string("qem"), Error);
+}
+
+TEST(Simplify, RejectsANonManifoldInput) {
+    QuantizedMesh m = prepared(gen::octahedron());
+    std::swap(m.faces[0][1], m.faces[0][2]);
+    EXPECT_THROW(simplify(m), Error);
+}
+
+// ---- the split rule on hand-made cases --------------------------------------------------------
+
+namespace {
+const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10}, T{3, 3, 3};
+
+QuantizedMesh triangle_abc() { return {128, {A, B, C}, {{0, 1, 2}}}; }
+QuantizedMesh tetra() { return {128, {A, B, C, D}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}}; }
+
+QuantizedMesh split_once(const QuantizedMesh& base, const VSplit& v) {
+    return reconstruct(ProgressiveMesh{base, {v}});
+}
+}  // namespace
+
+TEST(SplitRule, BoundaryEarWithNilLeft) {
+    // s = A, l = nil, r = B: walking from the gap to B meets face (C, A, B): it stays; t is an ear.
+    VSplit v{A, {}, B, T, false, true};
+    const QuantizedMesh m = split_once(triangle_abc(), v);
+    EXPECT_TRUE(same_mesh(m, QuantizedMesh{128, {A, B, C, T}, {{0, 1, 2}, {0, 3, 1}}}));
+}
+
+TEST(SplitRule, BoundaryNilRightMovesTheFace) {
+    // s = A, l = B, r = nil: walking from B to the gap meets no face, so (A, B, C) moves to t.
+    VSplit v{A, B, {}, T, true, false};
+    const QuantizedMesh m = split_once(triangle_abc(), v);
+    EXPECT_TRUE(same_mesh(m, QuantizedMesh{128, {A, B, C, T}, {{3, 1, 2}, {3, 0, 1}}}));
+}
+
+TEST(SplitRule, BoundaryAcrossTheGap) {
+    // s = A, l = C, r = B on the single triangle: walk C -> B meets (C, A, B) which stays with s.
+    VSplit v{A, C, B, T, true, true};
+    const QuantizedMesh m = split_once(triangle_abc(), v);
+    EXPECT_TRUE(same_mesh(m, QuantizedMesh{128, {A, B, C, T}, {{0, 1, 2}, {3, 0, 2}, {0, 3, 1}}}));
+    EXPECT_EQ(check_oriented_manifold(m), Rejection::none);
+}
+
+TEST(SplitRule, InteriorSplitOfATetrahedron) {
+    // Around A the ring is B -> C -> D (faces (B,A,C)... as oriented): split s = A between l = B, r = D.
+    const QuantizedMesh base = tetra();
+    VSplit v{A, B, D, T, true, true};
+    const QuantizedMesh m = split_once(base, v);
+    EXPECT_EQ(check_oriented_manifold(m), Rejection::none);
+    EXPECT_EQ(m.faces.size(), 6u);
+    // The new faces have exactly the promised orientation.
+    QuantizedMesh expected_new{128, {A, B, C, D, T}, {{4, 0, 1}, {0, 4, 3}}};
+    size_t found = 0;
+    for (const Triangle& f : expected_new.faces)
+        for (const Triangle& g : m.faces) {
+            std::array<GridPoint, 3> a{expected_new.positions[f[0]], expected_new.positions[f[1]], expected_new.positions[f[2]]};
+            std::array<GridPoint, 3> b{m.positions[g[0]], m.positions[g[1]], m.positions[g[2]]};
+            for (int r = 0; r < 3; ++r) {
+                if (a == b) ++found;
+                std::rotate(b.begin(), b.begin() + 1, b.end());
+            }
+        }
+    EXPECT_EQ(found, 2u);
+}
+
+TEST(LodCursor, RejectsInvalidSplitsAndLeavesTheMeshUnchanged) {
+    const QuantizedMesh base = tetra();
+    const GridPoint nowhere{50, 50, 50};
+    struct Case {
+        VSplit split;
+        SplitError why;
+    };
+    const Case cases[] = {
+        {{nowhere, B, C, T, true, true}, SplitError::s_not_vertex},
+        {{A, nowhere, C, T, true, true}, SplitError::l_not_neighbor},
+        {{A, B, nowhere, T, true, true}, SplitError::r_not_neighbor},
+        {{A, B, B, T, true, true}, SplitError::l_equals_r},
+        {{A, {}, {}, T, false, false}, SplitError::both_nil},
+        {{A, {}, C, T, false, true}, SplitError::nil_at_interior},
+        {{A, B, C, D, true, true}, SplitError::t_occupied},
+    };
+    for (const Case& c : cases) {
+        LodCursor cursor(ProgressiveMesh{base, {c.split}});
+        try {
+            cursor.refine();
+            ADD_FAILURE() << "accepted a split that should fail with " << to_string(c.why);
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::invalid_sequence);
+            EXPECT_NE(std::string(e.what()).find(to_string(c.why)), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(cursor.level(), 0u);
+        EXPECT_EQ(cursor.faces(), base.faces);
+        EXPECT_EQ(cursor.positions(), base.positions);
+    }
+}
+
+TEST(LodCursor, SeekMovesBothWays) {
+    const QuantizedMesh input = prepared(gen::icosphere(2));
+    const ProgressiveMesh pm = simplify(input);
+    LodCursor cursor(pm);
+    cursor.seek(pm.splits.size() / 2);
+    const QuantizedMesh middle = cursor.mesh();
+    EXPECT_EQ(middle.positions.size(), pm.base.positions.size() + pm.splits.size() / 2);
+    cursor.seek(size_t(-1));
+    EXPECT_TRUE(same_mesh(cursor.mesh(), input));
+    cursor.seek(pm.splits.size() / 2);
+    EXPECT_TRUE(same_mesh(cursor.mesh(), middle));
+    EXPECT_TRUE(same_mesh(reconstruct(pm, pm.splits.size() / 2), middle));
+}
+
+TEST(LodCursor, RejectsAnInvalidBase) {
+    QuantizedMesh bad = tetra();
+    std::swap(bad.faces[0][1], bad.faces[0][2]);
+    EXPECT_THROW(LodCursor(ProgressiveMesh{bad, {}}), Error);
+}
