@@ -22,6 +22,7 @@ find_package(CGAL REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 # ---- the library -------------------------------------------------------------------------------
 file(GLOB_RECURSE PMTOK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -33,7 +34,8 @@ target_include_directories(pmtok
 target_compile_features(pmtok PUBLIC cxx_std_17)
 target_compile_options(pmtok PRIVATE -Wall -Wextra)
 target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL_DISABLE_GMP=1)
-target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen Threads::Threads)
+target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen nlohmann_json::nlohmann_json
+                      Threads::Threads)
 set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- the command-line tool ---------------------------------------------------------------------
@@ -43,7 +45,7 @@ add_executable(pmtok_cli ${PMTOK_TOOL_SOURCES})
 set_target_properties(pmtok_cli PROPERTIES OUTPUT_NAME pmtok)
 target_compile_options(pmtok_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(pmtok_cli PRIVATE PMTOK_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pmtok_cli PRIVATE pmtok CLI11::CLI11 Threads::Threads)
+target_link_libraries(pmtok_cli PRIVATE pmtok CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 
 # ---- install and package config ----------------------------------------------------------------
 include(GNUInstallDirs)

@@ -9,6 +9,7 @@ const char* to_string(ErrorKind kind) {
         case ErrorKind::unsupported: return "unsupported";
         case ErrorKind::invalid_argument: return "invalid_argument";
         case ErrorKind::invalid_sequence: return "invalid_sequence";
+        case ErrorKind::too_long: return "too_long";
     }
     return "unknown";
 }

@@ -13,6 +13,7 @@ enum class ErrorKind {
     unsupported,  // a valid file that uses a feature pmtok does not read (e.g. Draco compression)
     invalid_argument,
     invalid_sequence,  // a token sequence that does not decode
+    too_long,          // the base mesh alone does not fit the token budget
 };
 
 const char* to_string(ErrorKind kind);

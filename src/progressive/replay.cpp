@@ -155,4 +155,44 @@ void ReplayMesh::undo() {
     positions_.pop_back();
 }
 
+bool ReplayMesh::vertex_is_manifold(uint32_t v) const {
+    wedges(v, scratch_);
+    if (scratch_.empty()) return false;
+    // Each neighbour starts at most one wedge and ends at most one (else an edge has two faces on
+    // one side: non-manifold or inconsistently oriented); then the wedges must chain into one fan.
+    size_t starts_without_end = 0;
+    for (size_t i = 0; i < scratch_.size(); ++i) {
+        const Wedge& w = scratch_[i];
+        if (w.a == v || w.b == v || w.a == w.b) return false;
+        for (size_t j = 0; j < i; ++j)
+            if (scratch_[j].a == w.a || scratch_[j].b == w.b) return false;
+        starts_without_end += !has_b(scratch_, w.a);
+    }
+    if (starts_without_end > 1) return false;
+    const uint32_t first = first_boundary(scratch_);
+    uint32_t cur = first != kNil ? first : scratch_.front().a;
+    size_t walked = 0;
+    for (const Wedge* w; (w = wedge_from(scratch_, cur)) && walked <= scratch_.size();) {
+        ++walked;
+        cur = w->b;
+        if (first == kNil && cur == scratch_.front().a) break;
+    }
+    return walked == scratch_.size();
+}
+
+bool ReplayMesh::last_split_is_manifold() const {
+    if (undo_.empty()) return true;
+    const uint32_t t = uint32_t(positions_.size() - 1), s = undo_.back().s;
+    std::vector<uint32_t> around, ring_t;
+    bool boundary;
+    ring(s, around, boundary);
+    ring(t, ring_t, boundary);
+    around.insert(around.end(), ring_t.begin(), ring_t.end());
+    around.push_back(s);
+    around.push_back(t);
+    for (uint32_t v : around)
+        if (!vertex_is_manifold(v)) return false;
+    return true;
+}
+
 }  // namespace pmtok

@@ -41,6 +41,12 @@ public:
     // Undoes the most recent split.
     void undo();
 
+    // True when the faces around v form one fan with manifold, consistently oriented edges.
+    bool vertex_is_manifold(uint32_t v) const;
+    // Checks every vertex whose star the most recent split changed (s, t and their neighbours):
+    // with a valid mesh before the split, this proves the mesh after it valid. O(degree^2).
+    bool last_split_is_manifold() const;
+
 private:
     struct Wedge {  // a face (a, v, b) seen from v
         uint32_t a, b, face;

@@ -1,0 +1,94 @@
+// Replays tokens into meshes one token at a time and says which next tokens are valid, so a sampler
+// can mask a model's logits. The mesh after every completed vsplit is a valid oriented manifold.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pmtok/tokens.hpp"
+
+namespace pmtok {
+
+enum class DecodeError {
+    none,
+    after_eos,           // anything after <eos>
+    expected_bos,        // the first token must be <bos>
+    unexpected_token,    // a special token where it cannot stand (<pad>, <bos> inside, <nil> outside l/r ...)
+    out_of_vocabulary,   // an id the vocabulary does not have (e.g. a coordinate >= bins)
+    sep_mid_face,        // <sep> inside a face
+    empty_base,          // <sep> before any face
+    degenerate_face,     // an M0 face repeats a position
+    base_edge_conflict,  // an M0 face reuses a directed edge, or gives an edge a third face
+    invalid_base_mesh,   // at <sep>: M0 is not a valid oriented manifold
+    not_canonical,       // at <sep>, with canonical_base on: M0 is not in canonical order
+    eos_mid_split,       // <eos> inside a vsplit
+    s_not_vertex,        // the coordinates so far match no vertex
+    l_not_neighbor,      // ... no neighbour of s (or <nil> where s is interior)
+    r_not_neighbor,      // ... no valid r for this s and l
+    t_occupied,          // ... only positions already taken
+    grid_full,           // a vsplit cannot start: every grid position is taken
+};
+const char* to_string(DecodeError error);
+
+struct DecoderOptions {
+    bool canonical_base = false;  // reject an M0 that is not in canonical order (for dataset checks)
+};
+
+struct FeedResult {
+    DecodeError error = DecodeError::none;
+    size_t position = 0;  // index of the token in the sequence
+    bool ok() const { return error == DecodeError::none; }
+};
+
+class Decoder {
+public:
+    enum class Phase { start, base, splits, done };
+
+    explicit Decoder(const Vocabulary& vocab = Vocabulary{}, DecoderOptions options = {});
+    ~Decoder();
+    Decoder(Decoder&&) noexcept;
+    Decoder& operator=(Decoder&&) noexcept;
+
+    // Accepts the token or rejects it; a rejected token leaves the decoder unchanged.
+    FeedResult feed(Token token);
+    // Sets bit t (word t / 64, bit t % 64) of `mask` exactly when feed(t) would accept t now; `mask`
+    // has (vocab.size() + 63) / 64 words. Every accepted vsplit prefix can be completed.
+    void allowed(uint64_t* mask) const;
+    std::vector<uint64_t> allowed() const;
+    bool accepts(Token token) const;  // feed's verdict without feeding
+
+    Phase phase() const;
+    size_t position() const;         // tokens accepted so far
+    size_t splits_applied() const;
+    bool at_split_boundary() const;  // in the split phase with no vsplit half-fed
+    const Vocabulary& vocabulary() const;
+
+    // The current mesh: during M0, the faces completed so far (positions merged); after <sep>, the
+    // mesh after the last completed vsplit.
+    QuantizedMesh mesh() const;
+    // Re-proves that the mesh is still a valid oriented manifold after the last vsplit by checking
+    // the star of every vertex it changed, in O(degree^2). The decoder guarantees this by
+    // construction; verify_roundtrip calls it so datasets carry an independent proof.
+    bool last_split_is_manifold() const;
+    // M0 and the vsplits completed so far.
+    ProgressiveMesh progressive() const;
+    void reset();
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// Decodes a whole sequence (which must end with <eos>). Throws pmtok::Error(invalid_sequence) with
+// the token position and reason.
+ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab = Vocabulary{},
+                       DecoderOptions options = {});
+// The mesh after `splits` vsplits (all when larger than the sequence has).
+QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t splits);
+// The finest level whose face count is at most max_faces (M0 if even M0 is larger).
+QuantizedMesh decode_max_faces(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_faces);
+
+}  // namespace pmtok

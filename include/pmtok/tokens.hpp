@@ -1,0 +1,74 @@
+// Token sequences in the VertexRegen layout (docs/format.md):
+//   <bos> M0 <sep> vsplit_0 ... vsplit_{n-1} <eos>
+// M0 is MeshXL style: 9 coordinate tokens per face (x, y, z of each corner) in canonical order.
+// A vsplit is s l r t, 3 coordinates each, with <nil> (one token) for a missing l or r.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pmtok/progressive.hpp"
+
+namespace pmtok {
+
+using Token = uint16_t;
+
+// Token ids. The reference layout (default): <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, and grid
+// value q is token q + 5; size bins + 5.
+struct Vocabulary {
+    uint32_t bins = 128;
+    Token pad = 0, bos = 1, eos = 2, sep = 3, nil = 4;
+    Token coord_offset = 5;  // grid value q is token coord_offset + q
+
+    static Vocabulary reference(uint32_t bins);
+    // MeshXL's layout: coordinates first (q is token q), then <pad> <bos> <eos> <sep> <nil>.
+    static Vocabulary coordinates_first(uint32_t bins);
+
+    size_t size() const;  // highest id + 1
+    bool is_coord(Token t) const { return t >= coord_offset && uint32_t(t - coord_offset) < bins; }
+    uint16_t value(Token t) const { return uint16_t(t - coord_offset); }  // precondition: is_coord(t)
+    Token coord(uint16_t q) const { return Token(coord_offset + q); }
+    // Throws pmtok::Error(invalid_argument) when ids collide or exceed 16 bits, or bins is out of range.
+    void validate() const;
+
+    std::string to_json() const;
+    // Throws pmtok::Error(parse) on malformed JSON or missing fields.
+    static Vocabulary from_json(const std::string& json);
+    bool operator==(const Vocabulary& o) const;
+};
+
+// The statistics of one sequence; the paper's compression table is built from these.
+struct SequenceStats {
+    size_t faces = 0;             // faces of the full mesh M
+    size_t base_faces = 0;        // faces of M0
+    size_t vsplits = 0;           // vsplits in the sequence (after truncation)
+    size_t boundary_vsplits = 0;  // of which l or r is <nil>
+    size_t dropped_vsplits = 0;   // removed by truncation
+    size_t tokens = 0;            // sequence length including <bos>, <sep>, <eos>
+    bool truncated() const { return dropped_vsplits > 0; }
+    size_t base_tokens() const { return 9 * base_faces; }
+    // MeshXL needs 9 tokens per face of M.
+    double meshxl_ratio() const { return faces ? double(tokens) / (9.0 * faces) : 0; }
+    double base_share() const { return tokens ? double(base_tokens()) / tokens : 0; }
+    double boundary_share() const { return vsplits ? double(boundary_vsplits) / vsplits : 0; }
+    // The paper's "without half-edge" variant spends 15 tokens per vsplit, 13 at a boundary.
+    size_t without_halfedge_tokens() const {
+        return 3 + base_tokens() + 15 * (vsplits - boundary_vsplits) + 13 * boundary_vsplits;
+    }
+};
+
+// M0 in canonical order (as the reference's sort_quantized_mesh): vertices ascending by (y, x, z),
+// faces rotated to start at their smallest index, faces sorted lexicographically.
+QuantizedMesh canonical_base(const QuantizedMesh& base);
+
+// Serializes a progressive mesh. With max_tokens > 0 the sequence keeps M0 and the longest prefix of
+// whole vsplits that fits (including <eos>); throws pmtok::Error(too_long) when M0 alone does not fit.
+std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens = 0,
+                             SequenceStats* stats = nullptr);
+
+// The statistics serialize() would report, without building the sequence.
+SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens = 0);
+
+}  // namespace pmtok

@@ -1,0 +1,407 @@
+// The decoder state machine. check() is the single verdict on a token; feed() and allowed() are
+// both built on it (allowed() only skips candidates check() would refuse for a cheaper reason), so
+// the mask is exactly what feed accepts.
+#include "pmtok/decoder.hpp"
+
+#include <algorithm>
+
+#include "pmtok/error.hpp"
+#include "pmtok/prepare.hpp"
+#include "progressive/replay.hpp"
+#include "util/flat_map.hpp"
+
+namespace pmtok {
+
+const char* to_string(DecodeError e) {
+    switch (e) {
+        case DecodeError::none: return "none";
+        case DecodeError::after_eos: return "after_eos";
+        case DecodeError::expected_bos: return "expected_bos";
+        case DecodeError::unexpected_token: return "unexpected_token";
+        case DecodeError::out_of_vocabulary: return "out_of_vocabulary";
+        case DecodeError::sep_mid_face: return "sep_mid_face";
+        case DecodeError::empty_base: return "empty_base";
+        case DecodeError::degenerate_face: return "degenerate_face";
+        case DecodeError::base_edge_conflict: return "base_edge_conflict";
+        case DecodeError::invalid_base_mesh: return "invalid_base_mesh";
+        case DecodeError::not_canonical: return "not_canonical";
+        case DecodeError::eos_mid_split: return "eos_mid_split";
+        case DecodeError::s_not_vertex: return "s_not_vertex";
+        case DecodeError::l_not_neighbor: return "l_not_neighbor";
+        case DecodeError::r_not_neighbor: return "r_not_neighbor";
+        case DecodeError::t_occupied: return "t_occupied";
+        case DecodeError::grid_full: return "grid_full";
+    }
+    return "unknown";
+}
+
+namespace {
+constexpr uint32_t kNil = ReplayMesh::kNil;
+inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+inline uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }
+}  // namespace
+
+struct Decoder::State {
+    Vocabulary vocab;
+    DecoderOptions options;
+    Phase phase = Phase::start;
+    size_t position = 0;
+    uint16_t pending[12] = {};  // coordinates of the face (M0) or vsplit being read
+    int slot = 0;               // how many of them (a <nil> counts as a whole point: slot jumps by 3)
+
+    // M0 under construction.
+    std::vector<GridPoint> base_positions;
+    FlatMap64<uint32_t> base_index;
+    std::vector<Triangle> base_faces;
+    FlatMap64<uint8_t> directed_edges;
+    FlatMap64<uint8_t> edge_faces;
+    std::vector<uint16_t> base_coords;  // as received, for the canonical check
+    mutable size_t validated_faces = size_t(-1);
+    mutable DecodeError validated_verdict = DecodeError::none;
+    QuantizedMesh base;  // M0 once <sep> is accepted
+
+    // Split phase.
+    ReplayMesh mesh;
+    std::vector<uint32_t> count_x;      // vertices per x value
+    FlatMap64<uint32_t> count_xy;       // vertices per (x, y)
+    std::vector<uint32_t> ring;         // neighbours of s
+    bool ring_boundary = false;
+    uint32_t s = kNil, l = kNil, r = kNil;
+    std::vector<VSplit> splits;
+
+    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o) { vocab.validate(); }
+
+    // ---- M0 ----------------------------------------------------------------------------------
+
+    uint32_t base_vertex(const GridPoint& p) const {
+        const uint32_t* v = base_index.find(pack(p));
+        return v ? *v : kNil;
+    }
+    GridPoint pending_point(int i) const { return {pending[3 * i], pending[3 * i + 1], pending[3 * i + 2]}; }
+
+    // The verdict on the coordinate that completes corner 2 or 3 of an M0 face.
+    DecodeError check_base_corner(uint16_t z) const {
+        if (slot == 5) {
+            const GridPoint b{pending[3], pending[4], z};
+            return b == pending_point(0) ? DecodeError::degenerate_face : DecodeError::none;
+        }
+        const GridPoint p0 = pending_point(0), p1 = pending_point(1), p2{pending[6], pending[7], z};
+        if (p2 == p0 || p2 == p1) return DecodeError::degenerate_face;
+        const uint32_t v[3] = {base_vertex(p0), base_vertex(p1), base_vertex(p2)};
+        for (int i = 0; i < 3; ++i) {
+            const uint32_t a = v[i], b = v[(i + 1) % 3];
+            if (a == kNil || b == kNil) continue;  // a new vertex: its edges are new
+            if (directed_edges.find(pair_key(a, b))) return DecodeError::base_edge_conflict;
+            if (const uint8_t* n = edge_faces.find(pair_key(std::min(a, b), std::max(a, b))); n && *n >= 2)
+                return DecodeError::base_edge_conflict;
+        }
+        return DecodeError::none;
+    }
+
+    DecodeError check_sep() const {
+        if (slot != 0) return DecodeError::sep_mid_face;
+        if (base_faces.empty()) return DecodeError::empty_base;
+        if (validated_faces != base_faces.size()) {
+            validated_faces = base_faces.size();
+            const QuantizedMesh m{vocab.bins, base_positions, base_faces};
+            validated_verdict = check_oriented_manifold(m) != Rejection::none ? DecodeError::invalid_base_mesh
+                                                                              : DecodeError::none;
+            if (validated_verdict == DecodeError::none && options.canonical_base) {
+                const QuantizedMesh c = canonical_base(m);
+                size_t i = 0;
+                bool same = c.faces.size() * 9 == base_coords.size();
+                for (size_t f = 0; same && f < c.faces.size(); ++f)
+                    for (uint32_t v : c.faces[f])
+                        for (uint16_t x : c.positions[v]) same = same && base_coords[i++] == x;
+                if (!same) validated_verdict = DecodeError::not_canonical;
+            }
+        }
+        return validated_verdict;
+    }
+
+    void add_base_face() {
+        Triangle f;
+        for (int i = 0; i < 3; ++i) {
+            const GridPoint p = pending_point(i);
+            auto [id, fresh] = base_index.insert(pack(p), uint32_t(base_positions.size()));
+            if (fresh) base_positions.push_back(p);
+            f[i] = *id;
+        }
+        for (int i = 0; i < 3; ++i) {
+            const uint32_t a = f[i], b = f[(i + 1) % 3];
+            directed_edges.insert(pair_key(a, b), 1);
+            ++*edge_faces.insert(pair_key(std::min(a, b), std::max(a, b)), 0).first;
+        }
+        base_faces.push_back(f);
+    }
+
+    void start_splits() {
+        base = QuantizedMesh{vocab.bins, base_positions, base_faces};
+        mesh = ReplayMesh(base);
+        count_x.assign(vocab.bins, 0);
+        for (const GridPoint& p : base_positions) add_count(p);
+        phase = Phase::splits;
+        // M0's bookkeeping is no longer needed.
+        directed_edges = FlatMap64<uint8_t>();
+        edge_faces = FlatMap64<uint8_t>();
+    }
+
+    // ---- splits ------------------------------------------------------------------------------
+
+    void add_count(const GridPoint& p) {
+        ++count_x[p[0]];
+        ++*count_xy.insert(xy_key(p[0], p[1]), 0).first;
+    }
+    uint32_t xy_count(uint16_t x, uint16_t y) const {
+        const uint32_t* n = count_xy.find(xy_key(x, y));
+        return n ? *n : 0;
+    }
+    bool grid_full() const { return uint64_t(mesh.positions().size()) >= uint64_t(vocab.bins) * vocab.bins * vocab.bins; }
+
+    // Does some candidate (a ring vertex other than `exclude`) match the coordinates read so far
+    // for the point starting at slot `first`, extended by value `c`?
+    uint32_t match_ring(int first, uint16_t c, uint32_t exclude) const {
+        const int k = slot - first;  // coordinates of this point already read
+        for (uint32_t v : ring) {
+            if (v == exclude) continue;
+            const GridPoint& p = mesh.positions()[v];
+            bool ok = p[k] == c;
+            for (int i = 0; ok && i < k; ++i) ok = p[i] == pending[first + i];
+            if (ok) return v;
+        }
+        return kNil;
+    }
+
+    DecodeError check_split_coord(uint16_t c) const {
+        switch (slot) {
+            case 0: return grid_full() ? DecodeError::grid_full : (count_x[c] ? DecodeError::none : DecodeError::s_not_vertex);
+            case 1: return xy_count(pending[0], c) ? DecodeError::none : DecodeError::s_not_vertex;
+            case 2: return mesh.find({pending[0], pending[1], c}) != kNil ? DecodeError::none : DecodeError::s_not_vertex;
+            case 3: case 4: case 5:
+                return match_ring(3, c, kNil) != kNil ? DecodeError::none : DecodeError::l_not_neighbor;
+            case 6: case 7: case 8:
+                return match_ring(6, c, l) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
+            case 9: return uint64_t(count_x[c]) < uint64_t(vocab.bins) * vocab.bins ? DecodeError::none : DecodeError::t_occupied;
+            case 10: return xy_count(pending[9], c) < vocab.bins ? DecodeError::none : DecodeError::t_occupied;
+            default: return mesh.find({pending[9], pending[10], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
+        }
+    }
+
+    void advance_split_coord(uint16_t c) {
+        switch (slot) {
+            case 2:
+                s = mesh.find({pending[0], pending[1], c});
+                mesh.ring(s, ring, ring_boundary);
+                break;
+            case 5: l = match_ring(3, c, kNil); break;
+            case 8: r = match_ring(6, c, l); break;
+            case 11: {
+                const GridPoint t{pending[9], pending[10], c};
+                VSplit v;
+                v.s = mesh.positions()[s], v.t = t;
+                v.has_l = l != kNil, v.has_r = r != kNil;
+                if (v.has_l) v.l = mesh.positions()[l];
+                if (v.has_r) v.r = mesh.positions()[r];
+                mesh.apply(s, l, r, t);
+                add_count(t);
+                splits.push_back(v);
+                slot = 0;
+                s = l = r = kNil;
+                return;
+            }
+            default: break;
+        }
+        pending[slot++] = c;
+    }
+
+    // ---- the one verdict ---------------------------------------------------------------------
+
+    DecodeError check(Token t) const {
+        if (t >= vocab.size()) return DecodeError::out_of_vocabulary;
+        const bool coord = vocab.is_coord(t);
+        switch (phase) {
+            case Phase::done: return DecodeError::after_eos;
+            case Phase::start: return t == vocab.bos ? DecodeError::none : DecodeError::expected_bos;
+            case Phase::base:
+                if (t == vocab.sep) return check_sep();
+                if (!coord) return DecodeError::unexpected_token;
+                if (slot == 5 || slot == 8) return check_base_corner(vocab.value(t));
+                return DecodeError::none;
+            case Phase::splits:
+                if (t == vocab.eos) return slot == 0 ? DecodeError::none : DecodeError::eos_mid_split;
+                if (t == vocab.nil) {
+                    if (slot == 3) return ring_boundary ? DecodeError::none : DecodeError::l_not_neighbor;
+                    if (slot == 6) return (ring_boundary && l != kNil) ? DecodeError::none : DecodeError::r_not_neighbor;
+                    return DecodeError::unexpected_token;
+                }
+                if (!coord) return DecodeError::unexpected_token;
+                return check_split_coord(vocab.value(t));
+        }
+        return DecodeError::unexpected_token;
+    }
+
+    void advance(Token t) {
+        ++position;
+        switch (phase) {
+            case Phase::start: phase = Phase::base; return;
+            case Phase::base:
+                if (t == vocab.sep) return start_splits();
+                base_coords.push_back(vocab.value(t));
+                pending[slot++] = vocab.value(t);
+                if (slot == 9) add_base_face(), slot = 0;
+                return;
+            case Phase::splits:
+                if (t == vocab.eos) {
+                    phase = Phase::done;
+                    return;
+                }
+                if (t == vocab.nil) {  // a whole point; l stays kNil / r stays kNil
+                    slot += 3;
+                    return;
+                }
+                advance_split_coord(vocab.value(t));
+                return;
+            case Phase::done: return;
+        }
+    }
+
+    // ---- the mask ----------------------------------------------------------------------------
+
+    void allow(uint64_t* mask, Token t) const { mask[t >> 6] |= uint64_t(1) << (t & 63); }
+    void allow_coords(uint64_t* mask) const {
+        for (uint32_t q = 0; q < vocab.bins; ++q) allow(mask, vocab.coord(uint16_t(q)));
+    }
+    void allow_ring(uint64_t* mask, int first, uint32_t exclude) const {
+        const int k = slot - first;
+        for (uint32_t v : ring) {
+            if (v == exclude) continue;
+            const GridPoint& p = mesh.positions()[v];
+            bool ok = true;
+            for (int i = 0; ok && i < k; ++i) ok = p[i] == pending[first + i];
+            if (ok) allow(mask, vocab.coord(p[k]));
+        }
+    }
+
+    void fill(uint64_t* mask) const {
+        std::fill(mask, mask + (vocab.size() + 63) / 64, 0);
+        switch (phase) {
+            case Phase::done: return;
+            case Phase::start: allow(mask, vocab.bos); return;
+            case Phase::base:
+                if (slot == 0 && check_sep() == DecodeError::none) allow(mask, vocab.sep);
+                if (slot != 5 && slot != 8) return allow_coords(mask);
+                for (uint32_t q = 0; q < vocab.bins; ++q)
+                    if (check_base_corner(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
+                return;
+            case Phase::splits: break;
+        }
+        switch (slot) {
+            case 0:
+                allow(mask, vocab.eos);
+                if (grid_full()) return;
+                for (uint32_t q = 0; q < vocab.bins; ++q)
+                    if (count_x[q]) allow(mask, vocab.coord(uint16_t(q)));
+                return;
+            case 3: case 4: case 5:
+                if (slot == 3 && ring_boundary) allow(mask, vocab.nil);
+                return allow_ring(mask, 3, kNil);
+            case 6: case 7: case 8:
+                if (slot == 6 && ring_boundary && l != kNil) allow(mask, vocab.nil);
+                return allow_ring(mask, 6, l);
+            default:
+                for (uint32_t q = 0; q < vocab.bins; ++q)
+                    if (check_split_coord(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
+        }
+    }
+};
+
+Decoder::Decoder(const Vocabulary& vocab, DecoderOptions options) : state_(std::make_unique<State>(vocab, options)) {}
+Decoder::~Decoder() = default;
+Decoder::Decoder(Decoder&&) noexcept = default;
+Decoder& Decoder::operator=(Decoder&&) noexcept = default;
+
+FeedResult Decoder::feed(Token token) {
+    FeedResult r{state_->check(token), state_->position};
+    if (r.ok()) state_->advance(token);
+    return r;
+}
+bool Decoder::accepts(Token token) const { return state_->check(token) == DecodeError::none; }
+void Decoder::allowed(uint64_t* mask) const { state_->fill(mask); }
+std::vector<uint64_t> Decoder::allowed() const {
+    std::vector<uint64_t> mask((state_->vocab.size() + 63) / 64);
+    state_->fill(mask.data());
+    return mask;
+}
+
+Decoder::Phase Decoder::phase() const { return state_->phase; }
+size_t Decoder::position() const { return state_->position; }
+size_t Decoder::splits_applied() const { return state_->splits.size(); }
+bool Decoder::at_split_boundary() const { return state_->phase == Phase::splits && state_->slot == 0; }
+const Vocabulary& Decoder::vocabulary() const { return state_->vocab; }
+
+QuantizedMesh Decoder::mesh() const {
+    const State& s = *state_;
+    if (s.phase == Phase::start || s.phase == Phase::base)
+        return QuantizedMesh{s.vocab.bins, s.base_positions, s.base_faces};
+    return QuantizedMesh{s.vocab.bins, s.mesh.positions(), s.mesh.faces()};
+}
+
+ProgressiveMesh Decoder::progressive() const {
+    ProgressiveMesh pm;
+    pm.base = state_->base;
+    pm.base.bins = state_->vocab.bins;
+    pm.splits = state_->splits;
+    return pm;
+}
+
+bool Decoder::last_split_is_manifold() const {
+    return state_->phase == Phase::start || state_->phase == Phase::base || state_->mesh.last_split_is_manifold();
+}
+
+void Decoder::reset() { state_ = std::make_unique<State>(state_->vocab, state_->options); }
+
+namespace {
+
+// Feeds tokens until `stop` says enough (after a completed vsplit) or the sequence ends.
+template <typename Stop>
+Decoder run(const std::vector<Token>& tokens, const Vocabulary& vocab, DecoderOptions options, Stop stop) {
+    Decoder d(vocab, options);
+    for (size_t i = 0; i < tokens.size(); ++i) {
+        const FeedResult r = d.feed(tokens[i]);
+        if (!r.ok())
+            throw Error(ErrorKind::invalid_sequence,
+                        "token " + std::to_string(i) + " (id " + std::to_string(tokens[i]) + "): " + to_string(r.error));
+        if (d.at_split_boundary() && stop(d)) return d;
+    }
+    if (d.phase() != Decoder::Phase::done)
+        throw Error(ErrorKind::invalid_sequence,
+                    "the sequence ends after " + std::to_string(tokens.size()) + " tokens without <eos>");
+    return d;
+}
+
+}  // namespace
+
+ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab, DecoderOptions options) {
+    return run(tokens, vocab, options, [](const Decoder&) { return false; }).progressive();
+}
+
+QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t splits) {
+    return run(tokens, vocab, {}, [&](const Decoder& d) { return d.splits_applied() >= splits; }).mesh();
+}
+
+QuantizedMesh decode_max_faces(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_faces) {
+    // Faces only grow with each split, so decode everything once and step back to the budget.
+    ProgressiveMesh pm = decode(tokens, vocab);
+    LodCursor cursor(std::move(pm));
+    size_t faces = cursor.faces().size();
+    while (cursor.level() < cursor.levels()) {
+        const VSplit& next = cursor.progressive().splits[cursor.level()];
+        const size_t grown = faces + (next.is_boundary() ? 1 : 2);
+        if (grown > max_faces) break;
+        cursor.refine();
+        faces = grown;
+    }
+    return cursor.mesh();
+}
+
+}  // namespace pmtok

@@ -1,0 +1,94 @@
+#include <algorithm>
+#include <numeric>
+
+#include "pmtok/error.hpp"
+#include "pmtok/tokens.hpp"
+
+namespace pmtok {
+
+QuantizedMesh canonical_base(const QuantizedMesh& base) {
+    const size_t n = base.positions.size();
+    std::vector<uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    auto yxz = [&](uint32_t v) {
+        const GridPoint& p = base.positions[v];
+        return std::array<uint16_t, 3>{p[1], p[0], p[2]};
+    };
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return yxz(a) < yxz(b); });
+    std::vector<uint32_t> rank(n);
+    QuantizedMesh out;
+    out.bins = base.bins;
+    out.positions.resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+        rank[order[i]] = i;
+        out.positions[i] = base.positions[order[i]];
+    }
+    out.faces.reserve(base.faces.size());
+    for (const Triangle& f : base.faces) {
+        Triangle g{rank[f[0]], rank[f[1]], rank[f[2]]};
+        std::rotate(g.begin(), std::min_element(g.begin(), g.end()), g.end());  // keeps orientation
+        out.faces.push_back(g);
+    }
+    std::sort(out.faces.begin(), out.faces.end());
+    return out;
+}
+
+namespace {
+
+constexpr size_t kFrameTokens = 3;  // <bos> <sep> <eos>
+size_t split_tokens(const VSplit& v) { return v.is_boundary() ? 10 : 12; }
+
+// How many splits fit, and the totals, for a token budget (0 = unlimited).
+SequenceStats plan(const ProgressiveMesh& pm, size_t max_tokens) {
+    SequenceStats st;
+    st.base_faces = pm.base.faces.size();
+    st.faces = st.base_faces;
+    for (const VSplit& v : pm.splits) st.faces += v.is_boundary() ? 1 : 2;
+    size_t tokens = kFrameTokens + 9 * st.base_faces;
+    if (max_tokens && tokens > max_tokens)
+        throw Error(ErrorKind::too_long, "the base mesh needs " + std::to_string(tokens) +
+                                             " tokens, more than max_tokens = " + std::to_string(max_tokens));
+    for (const VSplit& v : pm.splits) {
+        if (max_tokens && tokens + split_tokens(v) > max_tokens) break;
+        tokens += split_tokens(v);
+        ++st.vsplits;
+        st.boundary_vsplits += v.is_boundary();
+    }
+    st.dropped_vsplits = pm.splits.size() - st.vsplits;
+    st.tokens = tokens;
+    return st;
+}
+
+}  // namespace
+
+SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens) { return plan(pm, max_tokens); }
+
+std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens,
+                             SequenceStats* stats) {
+    if (pm.base.bins != vocab.bins)
+        throw Error(ErrorKind::invalid_argument, "the mesh has " + std::to_string(pm.base.bins) +
+                                                     " bins, the vocabulary " + std::to_string(vocab.bins));
+    const SequenceStats st = plan(pm, max_tokens);
+    std::vector<Token> out;
+    out.reserve(st.tokens);
+    auto point = [&](const GridPoint& p) {
+        for (uint16_t c : p) out.push_back(vocab.coord(c));
+    };
+    out.push_back(vocab.bos);
+    const QuantizedMesh base = canonical_base(pm.base);
+    for (const Triangle& f : base.faces)
+        for (uint32_t v : f) point(base.positions[v]);
+    out.push_back(vocab.sep);
+    for (size_t i = 0; i < st.vsplits; ++i) {
+        const VSplit& v = pm.splits[i];
+        point(v.s);
+        v.has_l ? point(v.l) : out.push_back(vocab.nil);
+        v.has_r ? point(v.r) : out.push_back(vocab.nil);
+        point(v.t);
+    }
+    out.push_back(vocab.eos);
+    if (stats) *stats = st;
+    return out;
+}
+
+}  // namespace pmtok

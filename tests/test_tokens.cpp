@@ -1,0 +1,357 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "generators.hpp"
+#include "pmtok/decoder.hpp"
+#include "pmtok/error.hpp"
+#include "pmtok/pipeline.hpp"
+#include "pmtok/prepare.hpp"
+#include "pmtok/tokens.hpp"
+
+using namespace pmtok;
+
+namespace {
+
+const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10}, T{3, 3, 3};
+constexpr Token bos = 1, eos = 2, sep = 3, nil = 4;
+constexpr Token c(int q) { return Token(q + 5); }
+
+ProgressiveMesh encode_generated(const Mesh& m, uint32_t bins = 128) {
+    const Prepared p = prepare(m, {bins});
+    EXPECT_TRUE(p.accepted()) << p.detail;
+    return simplify(p.mesh);
+}
+
+bool bit(const std::vector<uint64_t>& mask, Token t) { return (mask[t >> 6] >> (t & 63)) & 1; }
+
+Decoder fed(const std::vector<Token>& prefix, const Vocabulary& vocab = Vocabulary{}) {
+    Decoder d(vocab);
+    for (Token t : prefix) EXPECT_TRUE(d.feed(t).ok());
+    return d;
+}
+
+// The mask holds exactly the tokens the decoder accepts now; spot-checked against a real feed.
+void expect_mask_exact(const Decoder& d, const std::vector<Token>& prefix, bool with_feed) {
+    const std::vector<uint64_t> mask = d.allowed();
+    const Vocabulary& vocab = d.vocabulary();
+    for (size_t t = 0; t < vocab.size() + 3; ++t) {  // a few ids past the vocabulary too
+        const bool in_mask = t < vocab.size() && bit(mask, Token(t));
+        ASSERT_EQ(d.accepts(Token(t)), in_mask) << "token " << t << " after " << prefix.size() << " tokens";
+        if (with_feed) {
+            Decoder probe = fed(prefix, vocab);
+            ASSERT_EQ(probe.feed(Token(t)).ok(), in_mask) << "feed of token " << t << " after " << prefix.size();
+        }
+    }
+}
+
+}  // namespace
+
+TEST(Vocabulary, ReferenceLayoutAndJson) {
+    const Vocabulary v = Vocabulary::reference(128);
+    EXPECT_EQ(v.size(), 133u);
+    EXPECT_EQ(v.coord(0), 5);
+    EXPECT_EQ(v.coord(127), 132);
+    EXPECT_TRUE(v.is_coord(132));
+    EXPECT_FALSE(v.is_coord(133));
+    EXPECT_FALSE(v.is_coord(4));
+    EXPECT_EQ(Vocabulary::from_json(v.to_json()), v);
+    const Vocabulary m = Vocabulary::coordinates_first(256);
+    EXPECT_EQ(m.coord(0), 0);
+    EXPECT_EQ(m.bos, 257);
+    EXPECT_EQ(Vocabulary::from_json(m.to_json()), m);
+    EXPECT_THROW(Vocabulary::from_json("{\"bins\": 128}"), Error);
+    EXPECT_THROW(Vocabulary::from_json("not json"), Error);
+    Vocabulary clash = v;
+    clash.nil = 7;  // inside the coordinate range
+    EXPECT_THROW(clash.validate(), Error);
+    EXPECT_NO_THROW(Vocabulary::reference(65531));
+    EXPECT_THROW(Vocabulary::reference(65532), Error);
+}
+
+TEST(Golden, TetrahedronWithOneInteriorSplit) {
+    // Canonical order sorts by (y, x, z): A(0,0,0)=0, D(0,0,10)=1, B(10,0,0)=2, C(0,10,0)=3.
+    const QuantizedMesh base{128, {A, B, C, D}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+    const ProgressiveMesh pm{base, {VSplit{A, B, D, T, true, true}}};
+    const std::vector<Token> expected = {
+        bos,
+        c(0), c(0), c(0),   c(0), c(0), c(10),  c(0), c(10), c(0),   // (0,1,3) = A D C
+        c(0), c(0), c(0),   c(10), c(0), c(0),  c(0), c(0), c(10),   // (0,2,1) = A B D
+        c(0), c(0), c(0),   c(0), c(10), c(0),  c(10), c(0), c(0),   // (0,3,2) = A C B
+        c(0), c(0), c(10),  c(10), c(0), c(0),  c(0), c(10), c(0),   // (1,2,3) = D B C
+        sep,
+        c(0), c(0), c(0),  c(10), c(0), c(0),  c(0), c(0), c(10),  c(3), c(3), c(3),  // s l r t
+        eos};
+    SequenceStats st;
+    EXPECT_EQ(serialize(pm, Vocabulary{}, 0, &st), expected);
+    EXPECT_EQ(st.tokens, expected.size());
+    EXPECT_EQ(st.faces, 6u);
+    EXPECT_EQ(st.base_faces, 4u);
+    EXPECT_EQ(st.vsplits, 1u);
+    EXPECT_EQ(st.without_halfedge_tokens(), 3u + 36 + 15);
+    const ProgressiveMesh back = decode(expected);
+    EXPECT_TRUE(same_mesh(back.base, base));
+    ASSERT_EQ(back.splits.size(), 1u);
+    EXPECT_EQ(back.splits[0], pm.splits[0]);
+    EXPECT_TRUE(same_mesh(decode_level(expected, Vocabulary{}, 1), reconstruct(pm)));
+}
+
+TEST(Golden, TriangleWithABoundarySplit) {
+    // (y, x, z) order: A=0, B=1, C=2. s = A, l = <nil>, r = B: t becomes an ear on edge A-B.
+    const QuantizedMesh base{128, {A, B, C}, {{0, 1, 2}}};
+    const ProgressiveMesh pm{base, {VSplit{A, {}, B, T, false, true}}};
+    const std::vector<Token> expected = {bos, c(0), c(0), c(0), c(10), c(0), c(0), c(0), c(10), c(0), sep,
+                                         c(0), c(0), c(0), nil, c(10), c(0), c(0), c(3), c(3), c(3), eos};
+    SequenceStats st;
+    EXPECT_EQ(serialize(pm, Vocabulary{}, 0, &st), expected);
+    EXPECT_EQ(st.boundary_vsplits, 1u);
+    EXPECT_EQ(st.without_halfedge_tokens(), 3u + 9 + 13);
+    const QuantizedMesh m = decode_level(expected, Vocabulary{}, 1);
+    EXPECT_TRUE(same_mesh(m, QuantizedMesh{128, {A, B, C, T}, {{0, 1, 2}, {0, 3, 1}}}));
+}
+
+TEST(Golden, EarWhereSKeepsOneFace) {
+    // s = A, l = B, r = <nil>: the walk from B to the gap meets nothing, so face ABC moves to t and
+    // s keeps only the new face (t, s, l) = (T, A, B).
+    const QuantizedMesh base{128, {A, B, C}, {{0, 1, 2}}};
+    const std::vector<Token> tokens = {bos, c(0), c(0), c(0), c(10), c(0), c(0), c(0), c(10), c(0), sep,
+                                       c(0), c(0), c(0), c(10), c(0), c(0), nil, c(3), c(3), c(3), eos};
+    EXPECT_EQ(serialize(ProgressiveMesh{base, {VSplit{A, B, {}, T, true, false}}}, Vocabulary{}), tokens);
+    const QuantizedMesh m = decode_level(tokens, Vocabulary{}, 1);
+    EXPECT_TRUE(same_mesh(m, QuantizedMesh{128, {A, B, C, T}, {{3, 1, 2}, {3, 0, 1}}}));
+}
+
+TEST(Serialize, CanonicalBaseOrder) {
+    const ProgressiveMesh pm = encode_generated(gen::torus(10, 6));
+    const QuantizedMesh c = canonical_base(pm.base);
+    EXPECT_TRUE(same_mesh(c, pm.base));
+    for (size_t i = 1; i < c.positions.size(); ++i) {
+        const GridPoint &p = c.positions[i - 1], &q = c.positions[i];
+        EXPECT_LT(std::make_tuple(p[1], p[0], p[2]), std::make_tuple(q[1], q[0], q[2]));
+    }
+    for (size_t f = 0; f < c.faces.size(); ++f) {
+        EXPECT_LT(c.faces[f][0], c.faces[f][1]);
+        EXPECT_LT(c.faces[f][0], c.faces[f][2]);
+        if (f) EXPECT_LT(c.faces[f - 1], c.faces[f]);
+    }
+    // A sequence whose M0 is in another order is rejected when canonical order is enforced.
+    std::vector<Token> tokens = serialize(pm, Vocabulary{});
+    EXPECT_NO_THROW(decode(tokens, Vocabulary{}, {true}));
+    std::swap_ranges(tokens.begin() + 1, tokens.begin() + 10, tokens.begin() + 10);  // swap two faces
+    EXPECT_NO_THROW(decode(tokens));
+    try {
+        decode(tokens, Vocabulary{}, {true});
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("not_canonical"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Roundtrip, EveryLevelMatchesTheReplay) {
+    for (const Mesh& m : {gen::icosphere(2), gen::torus(12, 7), gen::grid(7), gen::open_fan(8),
+                          gen::combine(gen::octahedron(), gen::grid(3), {3, 1, 0})}) {
+        const ProgressiveMesh pm = encode_generated(m);
+        const std::vector<Token> tokens = serialize(pm, Vocabulary{});
+        LodCursor cursor(pm);
+        Decoder d;
+        size_t checked = 0;
+        for (Token t : tokens) {
+            ASSERT_TRUE(d.feed(t).ok());
+            if (!d.at_split_boundary()) continue;
+            cursor.seek(d.splits_applied());
+            ASSERT_TRUE(same_mesh(d.mesh(), cursor.mesh())) << "level " << d.splits_applied();
+            ASSERT_TRUE(d.last_split_is_manifold());
+            ++checked;
+        }
+        EXPECT_EQ(checked, pm.splits.size() + 1);
+        EXPECT_EQ(d.phase(), Decoder::Phase::done);
+        EXPECT_TRUE(same_mesh(d.mesh(), reconstruct(pm)));
+    }
+}
+
+TEST(Roundtrip, OtherVocabularyAndBins) {
+    const ProgressiveMesh pm = encode_generated(gen::icosphere(2), 1024);
+    const Vocabulary v = Vocabulary::coordinates_first(1024);
+    const std::vector<Token> tokens = serialize(pm, v);
+    EXPECT_TRUE(same_mesh(reconstruct(decode(tokens, v)), reconstruct(pm)));
+    EXPECT_THROW(serialize(pm, Vocabulary{}), Error);  // bins disagree
+}
+
+TEST(Roundtrip, VerifyHelperDetectsAMismatch) {
+    const Prepared p = prepare(gen::icosphere(1));
+    const ProgressiveMesh pm = simplify(p.mesh);
+    const std::vector<Token> tokens = serialize(pm, Vocabulary{});
+    const VerifyResult ok = verify_roundtrip(tokens, Vocabulary{}, p.mesh);
+    EXPECT_TRUE(ok.exact) << ok.problem;
+    EXPECT_EQ(ok.levels_checked, pm.splits.size() + 1);
+    QuantizedMesh other = p.mesh;
+    std::swap(other.faces[0][1], other.faces[0][2]);
+    EXPECT_FALSE(verify_roundtrip(tokens, Vocabulary{}, other).exact);
+    std::vector<Token> cut(tokens.begin(), tokens.end() - 1);
+    EXPECT_FALSE(verify_roundtrip(cut, Vocabulary{}, p.mesh).exact);
+}
+
+TEST(Truncation, KeepsBaseAndWholeSplits) {
+    const ProgressiveMesh pm = encode_generated(gen::icosphere(2));
+    const SequenceStats full = sequence_stats(pm);
+    const size_t budget = full.tokens / 2;
+    SequenceStats st;
+    const std::vector<Token> tokens = serialize(pm, Vocabulary{}, budget, &st);
+    EXPECT_LE(tokens.size(), budget);
+    EXPECT_GT(tokens.size() + 12, budget);  // the next split would not have fit
+    EXPECT_EQ(tokens.back(), eos);
+    EXPECT_TRUE(st.truncated());
+    EXPECT_EQ(st.vsplits + st.dropped_vsplits, pm.splits.size());
+    EXPECT_TRUE(same_mesh(reconstruct(decode(tokens)), reconstruct(pm, st.vsplits)));
+    EXPECT_THROW(serialize(pm, Vocabulary{}, 3 + 9 * pm.base.faces.size() - 1), Error);
+    EXPECT_EQ(serialize(pm, Vocabulary{}, 3 + 9 * pm.base.faces.size()).size(), 3 + 9 * pm.base.faces.size());
+    EXPECT_EQ(serialize(pm, Vocabulary{}, full.tokens), serialize(pm, Vocabulary{}));
+}
+
+TEST(Decode, FaceBudget) {
+    const ProgressiveMesh pm = encode_generated(gen::icosphere(2));
+    const std::vector<Token> tokens = serialize(pm, Vocabulary{});
+    EXPECT_EQ(decode_max_faces(tokens, Vocabulary{}, 100).faces.size(), 100u);
+    EXPECT_EQ(decode_max_faces(tokens, Vocabulary{}, 1).faces.size(), pm.base.faces.size());
+    EXPECT_EQ(decode_max_faces(tokens, Vocabulary{}, 100000).faces.size(), 320u);
+}
+
+TEST(Mask, ExactOnPrefixesOfRealSequences) {
+    for (const Mesh& m : {gen::icosphere(1), gen::grid(4), gen::open_fan(5)}) {
+        const std::vector<Token> tokens = serialize(encode_generated(m), Vocabulary{});
+        Decoder d;
+        std::vector<Token> prefix;
+        for (size_t i = 0; i <= tokens.size(); ++i) {
+            expect_mask_exact(d, prefix, i % 7 == 0);
+            if (i == tokens.size()) break;
+            ASSERT_TRUE(d.feed(tokens[i]).ok());
+            prefix.push_back(tokens[i]);
+        }
+    }
+}
+
+TEST(Mask, RandomWalksStayValidAndNeverStall) {
+    std::mt19937 rng(12345);
+    const std::vector<const char*> names = {"sphere", "grid", "torus"};
+    const Mesh meshes[] = {gen::icosphere(1), gen::grid(5), gen::torus(8, 5)};
+    for (uint32_t bins : {128u, 8u}) {
+        for (const Mesh& m : meshes) {
+            const Prepared p = prepare(m, {bins});
+            if (!p.accepted()) continue;
+            const std::vector<Token> tokens = serialize(simplify(p.mesh), Vocabulary::reference(bins));
+            // Start from the real M0, then sample uniformly among the allowed tokens.
+            std::vector<Token> prefix(tokens.begin(), std::find(tokens.begin(), tokens.end(), Token(sep)) + 1);
+            Decoder d = fed(prefix, Vocabulary::reference(bins));
+            for (int step = 0; step < 3000 && d.phase() != Decoder::Phase::done; ++step) {
+                const std::vector<uint64_t> mask = d.allowed();
+                std::vector<Token> choices;
+                for (Token t = 0; t < d.vocabulary().size(); ++t)
+                    if (bit(mask, t)) choices.push_back(t);
+                ASSERT_FALSE(choices.empty()) << "stalled after " << prefix.size() << " tokens";
+                // Prefer to continue rather than stop, so walks get long.
+                Token t = choices[rng() % choices.size()];
+                if (t == eos && choices.size() > 1 && rng() % 50) continue;
+                if (step % 97 == 0) expect_mask_exact(d, prefix, true);
+                ASSERT_TRUE(d.feed(t).ok());
+                prefix.push_back(t);
+                if (d.at_split_boundary()) {
+                    ASSERT_TRUE(d.last_split_is_manifold());
+                    if (d.splits_applied() % 50 == 0) ASSERT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
+                }
+            }
+            ASSERT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
+            // The walk, completed with <eos>, is a sequence that decodes.
+            if (d.at_split_boundary()) {
+                prefix.push_back(eos);
+                EXPECT_NO_THROW(decode(prefix, Vocabulary::reference(bins)));
+            }
+        }
+    }
+}
+
+TEST(Mask, ExactDuringARandomBaseMesh) {
+    std::mt19937 rng(7);
+    Decoder d(Vocabulary::reference(4));  // few bins: many faces collide, exercising the edge checks
+    std::vector<Token> prefix;
+    ASSERT_TRUE(d.feed(bos).ok());
+    prefix.push_back(bos);
+    for (int step = 0; step < 400; ++step) {
+        const std::vector<uint64_t> mask = d.allowed();
+        std::vector<Token> choices;
+        for (Token t = 0; t < d.vocabulary().size(); ++t)
+            if (bit(mask, t) && t != sep) choices.push_back(t);
+        if (choices.empty()) break;
+        expect_mask_exact(d, prefix, step % 40 == 0);
+        const Token t = choices[rng() % choices.size()];
+        ASSERT_TRUE(d.feed(t).ok());
+        prefix.push_back(t);
+    }
+}
+
+TEST(Malformed, RejectedWithReasonAndPosition) {
+    const std::vector<Token> good = serialize(encode_generated(gen::icosphere(1)), Vocabulary{});
+    const size_t sep_at = size_t(std::find(good.begin(), good.end(), Token(sep)) - good.begin());
+    auto fails_with = [](const std::vector<Token>& tokens, const std::string& reason) {
+        try {
+            decode(tokens);
+            ADD_FAILURE() << "decoded; expected " << reason;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::invalid_sequence);
+            EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+        }
+    };
+    fails_with({}, "without <eos>");
+    fails_with({c(1)}, "expected_bos");
+    fails_with(std::vector<Token>(good.begin(), good.end() - 1), "without <eos>");
+    fails_with({bos, c(1), c(2), c(3), c(4), c(5), c(6), c(7), c(8), sep}, "token 9");  // M0 of 8 tokens
+    fails_with({bos, c(1), c(2), c(3), c(4), c(5), c(6), c(7), c(8), sep}, "sep_mid_face");
+    fails_with({bos, sep}, "empty_base");
+    fails_with({bos, c(1), c(1), c(1), c(1), c(1), c(1)}, "degenerate_face");
+    // Two triangles sharing only a vertex: a bow-tie, caught when <sep> closes M0.
+    fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),
+                c(0), c(0), c(0), c(5), c(5), c(0), c(5), c(6), c(0), sep}, "invalid_base_mesh");
+    // A second face reusing the directed edge of the first is refused at its last coordinate.
+    fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),
+                c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(0), c(1), sep}, "base_edge_conflict");
+    fails_with({bos, Token(133)}, "out_of_vocabulary");
+    fails_with({bos, Token(60000)}, "out_of_vocabulary");
+    std::vector<Token> eos_mid(good.begin(), good.begin() + long(sep_at) + 4);
+    eos_mid.push_back(eos);
+    fails_with(eos_mid, "eos_mid_split");
+    std::vector<Token> nil_nil(good.begin(), good.begin() + long(sep_at) + 4);  // s complete
+    nil_nil.push_back(nil);  // l = nil, but s of a closed sphere is interior
+    fails_with(nil_nil, "l_not_neighbor");
+    std::vector<Token> after(good);
+    after.push_back(c(0));
+    fails_with(after, "after_eos");
+    std::vector<Token> pad_mid(good.begin(), good.begin() + 5);
+    pad_mid.push_back(0);
+    fails_with(pad_mid, "unexpected_token");
+
+    // Two <nil>s on an open mesh.
+    const std::vector<Token> open = serialize(encode_generated(gen::grid(3)), Vocabulary{});
+    const size_t open_sep = size_t(std::find(open.begin(), open.end(), Token(sep)) - open.begin());
+    std::vector<Token> two_nils;
+    for (size_t i = 0; i <= open_sep + 3; ++i) two_nils.push_back(open[i]);
+    Decoder d = fed(two_nils);
+    if (d.accepts(nil)) {  // s is a boundary vertex: one nil is fine, a second is not
+        two_nils.push_back(nil);
+        two_nils.push_back(nil);
+        fails_with(two_nils, "r_not_neighbor");
+    }
+
+    // Random garbage never crashes and is rejected.
+    std::mt19937 rng(99);
+    for (int trial = 0; trial < 200; ++trial) {
+        std::vector<Token> junk(1 + rng() % 60);
+        for (Token& t : junk) t = Token(rng() % 140);
+        if (trial % 2) junk[0] = bos;
+        EXPECT_THROW(decode(junk), Error);
+    }
+    // A rejected token leaves the state unchanged.
+    Decoder state = fed(std::vector<Token>(good.begin(), good.begin() + long(sep_at) + 1));
+    const size_t before = state.position();
+    EXPECT_FALSE(state.feed(Token(nil)).ok());
+    EXPECT_EQ(state.position(), before);
+    EXPECT_TRUE(state.feed(good[sep_at + 1]).ok());
+}
