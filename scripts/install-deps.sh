@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs everything pmtok needs to build and test, from Debian 12 packages. Run as root (or with sudo).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config python3
+  libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
+  libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libbenchmark-dev libmeshoptimizer-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
