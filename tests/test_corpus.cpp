@@ -85,3 +85,40 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
         EXPECT_EQ(t.exact, t.accepted);
     }
 }
+
+TEST(Corpus, RepairKeepsMoreMeshesAndTheyRoundTrip) {
+    const std::vector<std::string> files = corpus_files();
+    if (files.empty()) GTEST_SKIP() << "no corpus at " << PMTOK_CORPUS_DIR << "/dev";
+    size_t plain = 0, repaired = 0, read = 0;
+    std::vector<double> removed_share;
+    for (const std::string& path : files) {
+        Mesh mesh;
+        try {
+            mesh = read_mesh(path);
+        } catch (const Error&) {
+            continue;
+        }
+        ++read;
+        if (prepare(mesh).accepted()) {
+            ++plain;
+            continue;
+        }
+        PrepareOptions options;
+        options.repair = true;
+        const Prepared p = prepare(mesh, options);
+        if (!p.accepted()) continue;
+        ++repaired;
+        removed_share.push_back(double(p.report.faces_removed_by_repair) /
+                                double(p.report.faces_out + p.report.faces_removed_by_repair));
+        const std::vector<Token> tokens = serialize(simplify(p.mesh), Vocabulary{});
+        const VerifyResult v = verify_roundtrip(tokens, Vocabulary{}, p.mesh);
+        EXPECT_TRUE(v.exact) << path << ": " << v.problem;
+    }
+    std::sort(removed_share.begin(), removed_share.end());
+    std::cout << "corpus: " << read << " read, accepted without repair " << plain << ", with repair "
+              << plain + repaired << " (+" << repaired << ")\n";
+    if (!removed_share.empty())
+        std::cout << "  faces removed by repair (share of faces): min " << removed_share.front() << ", median "
+                  << removed_share[removed_share.size() / 2] << ", max " << removed_share.back() << "\n";
+    EXPECT_GT(repaired, 0u);  // about 6% of the corpus is non-manifold and most of it is repairable
+}

@@ -58,6 +58,7 @@ struct CleanReport {
     size_t opposite_faces = 0;          // faces dropped as a reversed repeat of an earlier face
     size_t unreferenced_vertices = 0;   // vertices dropped because no face uses them
     size_t faces_flipped = 0;           // faces reversed to make orientation consistent
+    size_t faces_removed_by_repair = 0; // with PrepareOptions::repair
     size_t vertices_out = 0, faces_out = 0;
     size_t components = 0;              // edge-connected components
     size_t boundary_edges = 0;
@@ -65,8 +66,32 @@ struct CleanReport {
     long euler_characteristic = 0;      // V - E + F of the result
 };
 
+// A similarity transform for data augmentation, applied after normalization and before
+// quantization (quantization then clamps to the grid as usual): rotate about the up axis (y) by
+// quarter_turns x 90 degrees, scale uniformly, then shift.
+struct Augmentation {
+    int quarter_turns = 0;  // 0..3; 1 maps (x, z) to (z, -x)
+    double scale = 1;
+    Vec3 shift{0, 0, 0};
+    bool is_identity() const { return quarter_turns % 4 == 0 && scale == 1 && shift == Vec3{0, 0, 0}; }
+};
+
+// Augmentation number `variant` of the input identified by `key` (e.g. a content hash). Variant 0 is
+// the identity (the original mesh); others draw quarter_turns from {0,1,2,3}, scale from
+// [0.9, 1.1] and each shift from [-0.1, 0.1], from a generator seeded by (seed, key, variant) alone —
+// the same numbers on every platform and whatever order inputs are processed in.
+Augmentation random_augmentation(uint64_t seed, uint64_t key, uint32_t variant);
+void augment(Mesh& normalized, const Augmentation& a);
+
 struct PrepareOptions {
     uint32_t bins = 128;
+    Augmentation augmentation;  // identity by default
+    // Make meshes usable that cleaning alone rejects by removing faces (never by duplicating
+    // vertices): on an edge with more than two faces keep one consistently oriented pair; at a bow-tie
+    // vertex keep the largest fan; drop the faces that make a component non-orientable. A repair
+    // that removes more than repair_max of the faces is not done (the mesh stays rejected).
+    bool repair = false;
+    double repair_max = 0.05;
 };
 
 struct Prepared {
@@ -84,8 +109,9 @@ Prepared prepare(const Mesh& mesh, const PrepareOptions& options = {});
 
 // The cleaning and validation steps alone, for a mesh already on the grid. The input's faces must
 // index its positions. Duplicate positions are merged; the result has unique positions, no unused
-// vertices, and (when accepted) consistently oriented manifold faces.
-Prepared clean(const QuantizedMesh& mesh);
+// vertices, and (when accepted) consistently oriented manifold faces. Uses options.repair and
+// options.repair_max only.
+Prepared clean(const QuantizedMesh& mesh, const PrepareOptions& options = {});
 
 // Checks without changing anything: unique positions, every index valid, no degenerate or repeated
 // face, manifold edges and vertices, consistent orientation. Returns none or the first problem found.

@@ -38,7 +38,6 @@ Triangle rotate_min_first(const Triangle& t) {
     if (t[2] < t[0] && t[2] < t[1]) return {t[2], t[0], t[1]};
     return t;
 }
-uint64_t key3(uint32_t a, uint32_t b, uint32_t c) { return (uint64_t(a) << 42) ^ (uint64_t(b) << 21) ^ c; }
 
 void check_indices(const std::vector<Triangle>& faces, size_t vertex_count) {
     for (size_t f = 0; f < faces.size(); ++f)
@@ -49,9 +48,46 @@ void check_indices(const std::vector<Triangle>& faces, size_t vertex_count) {
                                                              std::to_string(vertex_count));
 }
 
+// Compacts vertices to those `faces` use, then validates and orients. On success the mesh and the
+// report's topology fields are set; otherwise out.detail says why. `out.mesh.positions` holds the
+// merged positions on entry.
+Rejection finish(Prepared& out, std::vector<Triangle> faces) {
+    CleanReport& r = out.report;
+    std::vector<GridPoint>& positions = out.mesh.positions;
+    std::vector<uint32_t> compact(positions.size(), topology::kNone);
+    std::vector<GridPoint> used;
+    used.reserve(positions.size());
+    for (Triangle& f : faces)
+        for (uint32_t& v : f) {
+            if (compact[v] == topology::kNone) {
+                compact[v] = uint32_t(used.size());
+                used.push_back(positions[v]);
+            }
+            v = compact[v];
+        }
+    r.unreferenced_vertices = r.vertices_in - r.vertices_merged - used.size();
+    r.vertices_out = used.size();
+    r.faces_out = faces.size();
+    if (faces.empty()) {
+        out.detail = "no face is left after cleaning";
+        return Rejection::empty;
+    }
+    topology::Adjacency adj;
+    Rejection why = topology::build_adjacency(faces, adj, &used, &out.detail);
+    if (why == Rejection::none) why = topology::check_vertex_fans(faces, used.size(), adj, &used, &out.detail);
+    if (why == Rejection::none) why = topology::orient(faces, adj, &r.faces_flipped, &r.components, &used, &out.detail);
+    if (why != Rejection::none) return why;
+    r.boundary_edges = adj.boundary_edges;
+    r.boundary_loops = topology::count_boundary_loops(faces, adj);
+    r.euler_characteristic = long(used.size()) - long(adj.edges) + long(faces.size());
+    positions.swap(used);
+    out.mesh.faces = std::move(faces);
+    return Rejection::none;
+}
+
 }  // namespace
 
-Prepared clean(const QuantizedMesh& in) {
+Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
     check_indices(in.faces, in.positions.size());
     Prepared out;
     CleanReport& r = out.report;
@@ -93,53 +129,44 @@ Prepared clean(const QuantizedMesh& in) {
     //    orientation) would make a two-sided sheet whose edges then carry more than two faces; the
     //    later one is dropped and counted as opposite.
     {
-        FlatMap64<uint8_t> seen(faces.size());  // value: 0 = stored as given, 1 = stored reversed
-        size_t kept = 0;
-        for (const Triangle& f : faces) {
-            const Triangle rot = rotate_min_first(f);
-            const bool ascending = rot[1] < rot[2];
-            const uint64_t k = ascending ? key3(rot[0], rot[1], rot[2]) : key3(rot[0], rot[2], rot[1]);
-            auto [slot, fresh] = seen.insert(k, uint8_t(ascending ? 0 : 1));
-            if (!fresh) {
-                (*slot == (ascending ? 0 : 1) ? r.duplicate_faces : r.opposite_faces)++;
-                continue;
-            }
-            faces[kept++] = f;
+        // Sorting by the vertex set groups repeats; the lowest face index of each group is kept.
+        std::vector<std::pair<Triangle, uint32_t>> keyed(faces.size());
+        for (uint32_t f = 0; f < faces.size(); ++f) {
+            Triangle k = faces[f];
+            std::sort(k.begin(), k.end());
+            keyed[f] = {k, f};
         }
+        std::sort(keyed.begin(), keyed.end());
+        std::vector<uint8_t> drop(faces.size(), 0);
+        for (size_t i = 0, j; i < keyed.size(); i = j) {
+            const Triangle first = rotate_min_first(faces[keyed[i].second]);
+            for (j = i + 1; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) {
+                drop[keyed[j].second] = 1;
+                (rotate_min_first(faces[keyed[j].second]) == first ? r.duplicate_faces : r.opposite_faces)++;
+            }
+        }
+        size_t kept = 0;
+        for (uint32_t f = 0; f < faces.size(); ++f)
+            if (!drop[f]) faces[kept++] = faces[f];
         faces.resize(kept);
     }
 
-    // 4. Drop vertices no remaining face uses.
-    {
-        std::vector<uint32_t> compact(positions.size(), topology::kNone);
-        std::vector<GridPoint> used;
-        used.reserve(positions.size());
-        for (Triangle& f : faces)
-            for (uint32_t& v : f) {
-                if (compact[v] == topology::kNone) {
-                    compact[v] = uint32_t(used.size());
-                    used.push_back(positions[v]);
-                }
-                v = compact[v];
-            }
-        positions.swap(used);
-    }
-    r.unreferenced_vertices = r.vertices_in - r.vertices_merged - positions.size();
-    r.vertices_out = positions.size();
-    r.faces_out = faces.size();
-    if (faces.empty()) return reject(std::move(out), Rejection::empty, "no face is left after cleaning");
-
-    // 5. Manifold edges and vertices, then orientation.
-    topology::Adjacency adj;
+    // 4-5. Drop unused vertices, validate; with repair, remove faces and validate again.
     std::string detail;
-    Rejection why = topology::build_adjacency(faces, adj, &positions, &detail);
-    if (why == Rejection::none) why = topology::check_vertex_fans(faces, positions.size(), adj, &positions, &detail);
-    if (why == Rejection::none) why = topology::orient(faces, adj, &r.faces_flipped, &r.components, &positions, &detail);
-    if (why != Rejection::none) return reject(std::move(out), why, detail);
-    r.boundary_edges = adj.boundary_edges;
-    r.boundary_loops = topology::count_boundary_loops(faces, adj);
-    r.euler_characteristic = long(positions.size()) - long(adj.edges) + long(faces.size());
-    out.mesh.faces = std::move(faces);
+    Rejection why = finish(out, faces);
+    if (why != Rejection::none && options.repair) {
+        detail = out.detail;
+        const size_t before = faces.size();
+        const size_t removed = topology::repair(faces, positions.size());
+        if (removed <= options.repair_max * double(before)) {
+            r.faces_removed_by_repair = removed;
+            why = finish(out, faces);
+        } else {
+            out.detail = detail + " (repair would remove " + std::to_string(removed) + " of " +
+                         std::to_string(before) + " faces)";
+        }
+    }
+    if (why != Rejection::none) return reject(std::move(out), why, out.detail);
     return out;
 }
 
@@ -181,7 +208,8 @@ Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
 
     Mesh normalized = mesh;
     normalize(normalized, b);
-    return clean(quantize(normalized, options.bins));
+    augment(normalized, options.augmentation);
+    return clean(quantize(normalized, options.bins), options);
 }
 
 Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail) {

@@ -39,6 +39,12 @@ bool is_consistently_oriented(const std::vector<Triangle>& faces, const Adjacenc
 // Number of boundary cycles. Needs a manifold, consistently oriented mesh.
 size_t count_boundary_loops(const std::vector<Triangle>& faces, const Adjacency& adj);
 
+// Removes faces until the rest is an orientable manifold: on an edge with more than two faces keep
+// the first face and the first one traversing it the other way (else the second); at a vertex with
+// several fans keep the largest (ties: the one with the lowest face); drop faces whose orientation
+// conflicts with their already-oriented neighbours. Repeats until stable. Returns faces removed.
+size_t repair(std::vector<Triangle>& faces, size_t vertex_count);
+
 std::string describe(const GridPoint& p);
 
 }  // namespace pmtok::topology
