@@ -1,6 +1,7 @@
 // Small procedural meshes for tests and benchmarks.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>

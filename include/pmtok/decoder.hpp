@@ -78,6 +78,7 @@ public:
     void reset();
 
 private:
+    friend ProgressiveMesh decode(const std::vector<Token>&, const Vocabulary&, DecoderOptions);
     struct State;
     std::unique_ptr<State> state_;
 };

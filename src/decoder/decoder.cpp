@@ -69,7 +69,13 @@ struct Decoder::State {
     uint32_t s = kNil, l = kNil, r = kNil;
     std::vector<VSplit> splits;
 
-    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o) { vocab.validate(); }
+    size_t vocab_size;
+    mutable uint32_t found = kNil;  // the vertex check() matched at slots 2, 5, 8; advance() reuses it
+
+    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o) {
+        vocab.validate();
+        vocab_size = vocab.size();
+    }
 
     // ---- M0 ----------------------------------------------------------------------------------
 
@@ -176,11 +182,11 @@ struct Decoder::State {
         switch (slot) {
             case 0: return grid_full() ? DecodeError::grid_full : (count_x[c] ? DecodeError::none : DecodeError::s_not_vertex);
             case 1: return xy_count(pending[0], c) ? DecodeError::none : DecodeError::s_not_vertex;
-            case 2: return mesh.find({pending[0], pending[1], c}) != kNil ? DecodeError::none : DecodeError::s_not_vertex;
+            case 2: return (found = mesh.find({pending[0], pending[1], c})) != kNil ? DecodeError::none : DecodeError::s_not_vertex;
             case 3: case 4: case 5:
-                return match_ring(3, c, kNil) != kNil ? DecodeError::none : DecodeError::l_not_neighbor;
+                return (found = match_ring(3, c, kNil)) != kNil ? DecodeError::none : DecodeError::l_not_neighbor;
             case 6: case 7: case 8:
-                return match_ring(6, c, l) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
+                return (found = match_ring(6, c, l)) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
             case 9: return uint64_t(count_x[c]) < uint64_t(vocab.bins) * vocab.bins ? DecodeError::none : DecodeError::t_occupied;
             case 10: return xy_count(pending[9], c) < vocab.bins ? DecodeError::none : DecodeError::t_occupied;
             default: return mesh.find({pending[9], pending[10], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
@@ -190,11 +196,11 @@ struct Decoder::State {
     void advance_split_coord(uint16_t c) {
         switch (slot) {
             case 2:
-                s = mesh.find({pending[0], pending[1], c});
+                s = found;  // check() just found it for this very token
                 mesh.ring(s, ring, ring_boundary);
                 break;
-            case 5: l = match_ring(3, c, kNil); break;
-            case 8: r = match_ring(6, c, l); break;
+            case 5: l = found; break;
+            case 8: r = found; break;
             case 11: {
                 const GridPoint t{pending[9], pending[10], c};
                 VSplit v;
@@ -217,7 +223,7 @@ struct Decoder::State {
     // ---- the one verdict ---------------------------------------------------------------------
 
     DecodeError check(Token t) const {
-        if (t >= vocab.size()) return DecodeError::out_of_vocabulary;
+        if (t >= vocab_size) return DecodeError::out_of_vocabulary;
         const bool coord = vocab.is_coord(t);
         switch (phase) {
             case Phase::done: return DecodeError::after_eos;
@@ -265,6 +271,51 @@ struct Decoder::State {
         }
     }
 
+    // ---- whole sequences -----------------------------------------------------------------------
+
+    // Applies whole vsplits from tokens[from] on, straight on the replay mesh, skipping the per-token
+    // bookkeeping masks need. Returns false at the first problem (the caller then replays token by
+    // token to name it); true when the sequence ended with <eos>. Accepts exactly what feed() does.
+    bool bulk_splits(const std::vector<Token>& tokens, size_t from) {
+        const size_t n = tokens.size();
+        mesh.reserve(mesh.positions().size() + (n - from) / 10 + 1, mesh.faces().size() + (n - from) / 5 + 2);
+        splits.reserve(splits.size() + (n - from) / 10 + 1);
+        size_t i = from;
+        auto point = [&](GridPoint& p) {
+            if (i + 3 > n) return false;
+            for (int k = 0; k < 3; ++k) {
+                if (!vocab.is_coord(tokens[i + k])) return false;
+                p[k] = vocab.value(tokens[i + k]);
+            }
+            i += 3;
+            return true;
+        };
+        auto neighbour = [&](GridPoint& p, bool& has, uint32_t& v) {
+            if (i < n && tokens[i] == vocab.nil) {
+                ++i, has = false, v = kNil;
+                return true;
+            }
+            has = true;
+            return point(p) && (v = mesh.find(p)) != kNil;
+        };
+        while (i < n) {
+            if (tokens[i] == vocab.eos) {
+                if (i + 1 != n) return false;
+                phase = Phase::done;
+                position = n;
+                return true;
+            }
+            VSplit v;
+            uint32_t sv, lv, rv;
+            if (!point(v.s) || (sv = mesh.find(v.s)) == kNil) return false;
+            if (!neighbour(v.l, v.has_l, lv) || !neighbour(v.r, v.has_r, rv) || !point(v.t)) return false;
+            if (mesh.check(sv, lv, rv, v.t) != SplitError::none) return false;
+            mesh.apply(sv, lv, rv, v.t);
+            splits.push_back(v);
+        }
+        return false;
+    }
+
     // ---- the mask ----------------------------------------------------------------------------
 
     void allow(uint64_t* mask, Token t) const { mask[t >> 6] |= uint64_t(1) << (t & 63); }
@@ -283,7 +334,7 @@ struct Decoder::State {
     }
 
     void fill(uint64_t* mask) const {
-        std::fill(mask, mask + (vocab.size() + 63) / 64, 0);
+        std::fill(mask, mask + (vocab_size + 63) / 64, 0);
         switch (phase) {
             case Phase::done: return;
             case Phase::start: allow(mask, vocab.bos); return;
@@ -382,6 +433,12 @@ Decoder run(const std::vector<Token>& tokens, const Vocabulary& vocab, DecoderOp
 }  // namespace
 
 ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab, DecoderOptions options) {
+    // M0 through the state machine, then whole vsplits at once; on any problem, replay token by token
+    // so the error names the exact token and reason.
+    Decoder d(vocab, options);
+    size_t i = 0;
+    while (i < tokens.size() && d.phase() != Decoder::Phase::splits && d.feed(tokens[i]).ok()) ++i;
+    if (d.phase() == Decoder::Phase::splits && d.state_->bulk_splits(tokens, i)) return d.progressive();
     return run(tokens, vocab, options, [](const Decoder&) { return false; }).progressive();
 }
 

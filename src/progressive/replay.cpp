@@ -5,37 +5,61 @@
 namespace pmtok {
 
 ReplayMesh::ReplayMesh(const QuantizedMesh& base)
-    : bins_(base.bins), positions_(base.positions), incident_(base.positions.size()), index_(base.positions.size()) {
+    : bins_(base.bins), positions_(base.positions), index_(base.positions.size()),
+      first_corner_(base.positions.size(), kNil) {
     for (uint32_t v = 0; v < positions_.size(); ++v) index_.insert(pack(positions_[v]), v);
     faces_.reserve(base.faces.size());
+    next_corner_.reserve(3 * base.faces.size());
     for (const Triangle& f : base.faces) add_face(f);
+}
+
+void ReplayMesh::reserve(size_t vertices, size_t faces) {
+    positions_.reserve(vertices);
+    first_corner_.reserve(vertices);
+    index_.reserve(vertices);
+    faces_.reserve(faces);
+    next_corner_.reserve(3 * faces);
+    undo_.reserve(vertices > positions_.size() ? vertices - positions_.size() : 0);
 }
 
 void ReplayMesh::add_face(const Triangle& f) {
     const uint32_t id = uint32_t(faces_.size());
     faces_.push_back(f);
-    for (uint32_t v : f) incident_[v].push_back(id);
+    next_corner_.resize(next_corner_.size() + 3);
+    for (uint32_t i = 0; i < 3; ++i) link(3 * id + i, f[i]);
 }
 
-void ReplayMesh::remove_incidence(uint32_t v, uint32_t face) {
-    auto& list = incident_[v];
-    auto it = std::find(list.begin(), list.end(), face);
-    *it = list.back();
-    list.pop_back();
+void ReplayMesh::unlink(uint32_t corner, uint32_t v) {
+    uint32_t* at = &first_corner_[v];
+    while (*at != corner) at = &next_corner_[*at];
+    *at = next_corner_[corner];
 }
 
 void ReplayMesh::wedges(uint32_t v, std::vector<Wedge>& out) const {
+    if (&out == &scratch_) {
+        if (scratch_vertex_ == v) {  // ring(s) then apply(s): the decoder's common case
+            for (Wedge& w : out) w.kept = false;
+            return;
+        }
+        scratch_vertex_ = v;
+    }
     out.clear();
-    for (uint32_t f : incident_[v]) {
-        const Triangle& t = faces_[f];
-        const int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-        out.push_back({t[(c + 2) % 3], t[(c + 1) % 3], f});
+    for (uint32_t c = first_corner_[v]; c != kNil; c = next_corner_[c]) {
+        const Triangle& t = faces_[c / 3];
+        const uint32_t i = c % 3;
+        out.push_back({t[(i + 2) % 3], t[(i + 1) % 3], c, false});
     }
 }
 
 namespace {
 
 // The wedge whose `a` is x, or nullptr. Rings are short; a linear scan beats any index.
+template <typename W>
+W* wedge_from(std::vector<W>& ws, uint32_t x) {
+    for (W& w : ws)
+        if (w.a == x) return &w;
+    return nullptr;
+}
 template <typename W>
 const W* wedge_from(const std::vector<W>& ws, uint32_t x) {
     for (const W& w : ws)
@@ -101,31 +125,31 @@ void ReplayMesh::apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) {
     const uint32_t tv = uint32_t(positions_.size());
     positions_.push_back(t);
     index_.insert(pack(t), tv);
-    incident_.emplace_back();
+    first_corner_.push_back(kNil);
     wedges(s, scratch_);
+    scratch_vertex_ = kNil;  // the faces are about to change
 
     // Walk s's ring from l to r (nil = the boundary gap). Faces met stay with s; the rest move to t.
-    std::vector<uint32_t>& keep = incident_[s];
-    keep.clear();
-    const uint32_t first = first_boundary(scratch_);
-    uint32_t cur = (l == kNil) ? first : l;
+    // Only a boundary walk needs the first boundary neighbour (an O(degree^2) search): find it lazily.
+    uint32_t cur = (l == kNil) ? first_boundary(scratch_) : l;
     for (size_t step = 0; step <= scratch_.size() && cur != r; ++step) {
-        const Wedge* w = wedge_from(scratch_, cur);
+        Wedge* w = wedge_from(scratch_, cur);
         if (!w) {  // reached the last boundary neighbour: the gap
             if (r == kNil) break;
-            cur = first;
+            cur = first_boundary(scratch_);
             continue;
         }
-        keep.push_back(w->face);
+        w->kept = true;
         cur = w->b;
     }
-    std::vector<uint32_t>& moved = incident_[tv];
+    first_corner_[s] = kNil;
     for (const Wedge& w : scratch_) {
-        if (std::find(keep.begin(), keep.end(), w.face) != keep.end()) continue;
-        Triangle& f = faces_[w.face];
-        for (uint32_t& x : f)
-            if (x == s) x = tv;
-        moved.push_back(w.face);
+        if (w.kept) {
+            link(w.corner, s);
+        } else {
+            faces_[w.corner / 3][w.corner % 3] = tv;
+            link(w.corner, tv);
+        }
     }
     uint8_t added = 0;
     if (l != kNil) add_face({tv, s, l}), ++added;
@@ -134,23 +158,26 @@ void ReplayMesh::apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) {
 }
 
 void ReplayMesh::undo() {
+    scratch_vertex_ = kNil;
     const Undo u = undo_.back();
     undo_.pop_back();
     const uint32_t tv = uint32_t(positions_.size() - 1);
+    // t's corners go back to s, except those of the faces the split added (the last ones).
+    const uint32_t added_from = uint32_t(3 * (faces_.size() - u.added_faces));
+    for (uint32_t c = first_corner_[tv], next; c != kNil; c = next) {
+        next = next_corner_[c];  // read before link() overwrites it
+        if (c >= added_from) continue;
+        faces_[c / 3][c % 3] = u.s;
+        link(c, u.s);
+    }
     for (uint8_t i = 0; i < u.added_faces; ++i) {
         const uint32_t f = uint32_t(faces_.size() - 1);
-        for (uint32_t v : faces_[f])
-            if (v != tv) remove_incidence(v, f);
+        for (uint32_t c = 0; c < 3; ++c)
+            if (faces_[f][c] != tv) unlink(3 * f + c, faces_[f][c]);
         faces_.pop_back();
+        next_corner_.resize(next_corner_.size() - 3);
     }
-    auto& mine = incident_[tv];
-    for (uint32_t f : mine) {
-        if (f >= faces_.size()) continue;  // one of the faces just removed
-        for (uint32_t& x : faces_[f])
-            if (x == tv) x = u.s;
-        incident_[u.s].push_back(f);
-    }
-    incident_.pop_back();
+    first_corner_.pop_back();
     index_.erase(pack(positions_.back()));
     positions_.pop_back();
 }

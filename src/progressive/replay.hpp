@@ -22,6 +22,7 @@ public:
     const std::vector<GridPoint>& positions() const { return positions_; }
     const std::vector<Triangle>& faces() const { return faces_; }
     size_t applied() const { return undo_.size(); }
+    void reserve(size_t vertices, size_t faces);
 
     // The vertex at p, or kNil.
     uint32_t find(const GridPoint& p) const {
@@ -48,12 +49,17 @@ public:
     bool last_split_is_manifold() const;
 
 private:
-    struct Wedge {  // a face (a, v, b) seen from v
-        uint32_t a, b, face;
+    struct Wedge {  // a face (a, v, b) seen from v, through its corner 3 * face + i at v
+        uint32_t a, b, corner;
+        bool kept;  // apply(): the walk from l to r met this face
     };
     void wedges(uint32_t v, std::vector<Wedge>& out) const;
     void add_face(const Triangle& f);
-    void remove_incidence(uint32_t v, uint32_t face);
+    void link(uint32_t corner, uint32_t v) {
+        next_corner_[corner] = first_corner_[v];
+        first_corner_[v] = corner;
+    }
+    void unlink(uint32_t corner, uint32_t v);
 
     struct Undo {
         uint32_t s;
@@ -63,10 +69,13 @@ private:
     uint32_t bins_ = 0;
     std::vector<GridPoint> positions_;
     std::vector<Triangle> faces_;
-    std::vector<std::vector<uint32_t>> incident_;  // faces around each vertex, unordered
+    // The corners at each vertex as a singly linked list (unordered): no allocation per vertex.
+    std::vector<uint32_t> first_corner_;  // per vertex
+    std::vector<uint32_t> next_corner_;   // per corner 3 * face + i
     FlatMap64<uint32_t> index_;
     std::vector<Undo> undo_;
     mutable std::vector<Wedge> scratch_;
+    mutable uint32_t scratch_vertex_ = kNil;  // whose wedges scratch_ holds; reset by every change
 };
 
 }  // namespace pmtok
