@@ -355,3 +355,32 @@ TEST(Malformed, RejectedWithReasonAndPosition) {
     EXPECT_EQ(state.position(), before);
     EXPECT_TRUE(state.feed(good[sep_at + 1]).ok());
 }
+
+TEST(Decode, WholeSequencePathAcceptsExactlyWhatTheStateMachineAccepts) {
+    const std::vector<Token> good = serialize(encode_generated(gen::combine(gen::icosphere(1), gen::grid(3), {3, 0, 0})),
+                                              Vocabulary{});
+    const size_t sep_at = size_t(std::find(good.begin(), good.end(), Token(sep)) - good.begin());
+    std::mt19937 rng(2024);
+    size_t accepted = 0, rejected = 0;
+    for (int trial = 0; trial < 600; ++trial) {
+        std::vector<Token> seq = good;
+        const size_t at = sep_at + 1 + rng() % (seq.size() - sep_at - 1);
+        seq[at] = Token(rng() % 136);  // anything, including ids outside the vocabulary
+        if (trial % 3 == 0) seq.erase(seq.begin() + long(at));
+        Decoder d;
+        bool ok = true;
+        for (Token t : seq) ok = ok && d.feed(t).ok();
+        ok = ok && d.phase() == Decoder::Phase::done;
+        try {
+            const ProgressiveMesh pm = decode(seq);
+            ASSERT_TRUE(ok) << "decode() accepted what the state machine rejects (trial " << trial << ")";
+            ASSERT_TRUE(same_mesh(reconstruct(pm), d.mesh()));
+            ++accepted;
+        } catch (const Error&) {
+            ASSERT_FALSE(ok) << "decode() rejected what the state machine accepts (trial " << trial << ")";
+            ++rejected;
+        }
+    }
+    EXPECT_GT(accepted, 0u);
+    EXPECT_GT(rejected, 0u);
+}
