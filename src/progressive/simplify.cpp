@@ -1,5 +1,4 @@
 #include "pmtok/error.hpp"
-#include "pmtok/prepare.hpp"
 #include "progressive/engines.hpp"
 
 namespace pmtok {
@@ -13,9 +12,7 @@ Engine engine_from_string(const std::string& name) {
 }
 
 ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine, SimplifyReport* report) {
-    std::string detail;
-    if (check_oriented_manifold(mesh, &detail) != Rejection::none)
-        throw Error(ErrorKind::invalid_argument, "simplify needs an oriented manifold mesh: " + detail);
+    // Both engines build their Surface_mesh with build_surface_mesh, which checks the preconditions.
     SimplifyReport local;
     SimplifyReport& r = report ? *report : local;
     r = SimplifyReport{};

@@ -3,12 +3,12 @@
 #include <CGAL/boost/graph/Euler_operations.h>
 
 #include <algorithm>
-#include <queue>
 
 #include "progressive/engines.hpp"
 #include "progressive/quadric.hpp"
 #include "progressive/surface_mesh.hpp"
 #include "util/flat_map.hpp"
+#include "util/indexed_heap.hpp"
 
 namespace pmtok {
 namespace {
@@ -26,23 +26,13 @@ inline I3 icross(const I3& a, const I3& b) {
 }
 inline I128 idot(const I3& a, const I3& b) { return I128(a.x) * b.x + I128(a.y) * b.y + I128(a.z) * b.z; }
 
-struct Candidate {
-    double cost;
-    uint32_t edge;
-    uint32_t stamp;
-    // Min-heap on (cost, edge): ties resolve by edge index, which follows input order.
-    bool operator<(const Candidate& o) const { return cost != o.cost ? cost > o.cost : edge > o.edge; }
-};
-
 class FastSimplifier {
 public:
     explicit FastSimplifier(const QuantizedMesh& mesh)
-        : sm_(build_surface_mesh(mesh)), grid_(mesh.positions), bins_(mesh.bins) {
+        : sm_(build_surface_mesh(mesh)), grid_(mesh.positions), bins_(mesh.bins), queue_(sm_.number_of_edges()) {
         const size_t nv = sm_.number_of_vertices(), ne = sm_.number_of_edges();
         quadric_.assign(nv, Quadric{});
         mark_.assign(nv, 0);
-        stamp_.assign(ne, 0);
-        parked_.assign(ne, 0);
         cost_.assign(ne, 0);
         keep_target_.assign(ne, 0);
         for (FaceIndex f : sm_.faces()) {
@@ -57,29 +47,24 @@ public:
                 quadric_[u] += bq, quadric_[v] += bq;
             }
         }
-        std::vector<Candidate> initial;
-        initial.reserve(ne);
         for (EdgeIndex e : sm_.edges()) {
             evaluate(e);
-            initial.push_back({cost_[e], uint32_t(e.idx()), 0});
+            queue_.set(uint32_t(e.idx()), cost_[e]);
         }
-        queue_ = std::priority_queue<Candidate>(std::less<Candidate>(), std::move(initial));
     }
 
     ProgressiveMesh run(SimplifyReport& report) {
         std::vector<VSplit> collapses;
+        // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
-            const Candidate c = queue_.top();
-            queue_.pop();
-            const EdgeIndex e(c.edge);
-            if (sm_.is_removed(e) || c.stamp != stamp_[e] || parked_[e]) continue;
+            const EdgeIndex e(queue_.pop());
             HalfedgeIndex ts = sm_.halfedge(e);  // t -> s
             if (!keep_target_[e]) ts = sm_.opposite(ts);
             VSplit record;
             switch (check(ts, record)) {
                 case Verdict::ok: break;
-                case Verdict::topology: ++report.rejected_by_topology, parked_[e] = 1; continue;
-                case Verdict::geometry: ++report.rejected_by_geometry, parked_[e] = 1; continue;
+                case Verdict::topology: ++report.rejected_by_topology; continue;
+                case Verdict::geometry: ++report.rejected_by_geometry; continue;
             }
             collapse(ts);
             collapses.push_back(record);
@@ -160,11 +145,18 @@ private:
     void collapse(HalfedgeIndex ts) {
         const VertexIndex t = sm_.source(ts), s = sm_.target(ts);
         const EdgeIndex e = sm_.edge(ts);
+        // The collapse removes, per face on the edge, one of its two other edges (which one is CGAL's
+        // choice): note them all and drop from the queue those that are gone afterwards.
+        const HalfedgeIndex st = sm_.opposite(ts);
+        const EdgeIndex around[4] = {sm_.edge(sm_.prev(ts)), sm_.edge(sm_.next(ts)), sm_.edge(sm_.prev(st)),
+                                     sm_.edge(sm_.next(st))};
         const Quadric merged = quadric_[s] + quadric_[t];
         const GridPoint keep = grid_[s];
         const Kernel::Point_3 point = sm_.point(s);
         // CGAL keeps the target of the edge's first halfedge; give that vertex s's data.
         const VertexIndex v = CGAL::Euler::collapse_edge(e, sm_);
+        for (EdgeIndex a : around)
+            if (sm_.is_removed(a)) queue_.remove(uint32_t(a.idx()));
         grid_[v] = keep;
         sm_.point(v) = point;
         quadric_[v] = merged;
@@ -172,16 +164,13 @@ private:
         for (HalfedgeIndex h : CGAL::halfedges_around_target(v, sm_)) {
             const EdgeIndex a = sm_.edge(h);
             evaluate(a);
-            parked_[a] = 0;
-            queue_.push({cost_[a], uint32_t(a.idx()), ++stamp_[a]});
+            queue_.set(uint32_t(a.idx()), cost_[a]);
         }
         // Edges refused before may have become valid now that the neighbourhood changed.
         for (HalfedgeIndex h : CGAL::halfedges_around_target(v, sm_)) {
             for (HalfedgeIndex g : CGAL::halfedges_around_target(sm_.source(h), sm_)) {
-                const EdgeIndex b = sm_.edge(g);
-                if (!parked_[b]) continue;
-                parked_[b] = 0;
-                queue_.push({cost_[b], uint32_t(b.idx()), stamp_[b]});
+                const uint32_t b = uint32_t(sm_.edge(g).idx());
+                if (!queue_.contains(b)) queue_.set(b, cost_[b]);
             }
         }
     }
@@ -192,11 +181,9 @@ private:
     std::vector<Quadric> quadric_;
     std::vector<uint32_t> mark_;
     uint32_t epoch_ = 0;
-    std::vector<uint32_t> stamp_;
-    std::vector<uint8_t> parked_;
     std::vector<double> cost_;
     std::vector<uint8_t> keep_target_;
-    std::priority_queue<Candidate> queue_;
+    IndexedHeap queue_;
 };
 
 }  // namespace
