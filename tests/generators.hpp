@@ -103,6 +103,27 @@ inline Mesh open_fan(int k) {
     return m;
 }
 
+// A Moebius strip of 2n faces: two rows of vertices glued with a half twist (non-orientable).
+inline Mesh moebius(int n) {
+    Mesh m;
+    const double pi = std::acos(-1.0);
+    for (int i = 0; i < n; ++i) {
+        const double u = 2 * pi * i / n;
+        for (double w : {-0.3, 0.3}) {
+            const double r = 1 + w * std::cos(u / 2);
+            m.positions.push_back({r * std::cos(u), w * std::sin(u / 2), r * std::sin(u)});
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        const uint32_t a = 2 * i, b = 2 * i + 1;
+        uint32_t c = 2 * ((i + 1) % n), d = c + 1;
+        if (i == n - 1) std::swap(c, d);  // the twist
+        m.faces.push_back({a, b, c});
+        m.faces.push_back({c, b, d});
+    }
+    return m;
+}
+
 // `b` appended to `a`, moved by `offset`.
 inline Mesh combine(Mesh a, const Mesh& b, const Vec3& offset) {
     const uint32_t base = uint32_t(a.positions.size());

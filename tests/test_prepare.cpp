@@ -22,26 +22,6 @@ Mesh triangle_soup(const Mesh& m) {  // every face gets its own three vertices
     return out;
 }
 
-// Two open strips glued with a half twist.
-Mesh moebius(int n) {
-    Mesh m;
-    const double pi = std::acos(-1.0);
-    for (int i = 0; i < n; ++i) {
-        const double u = 2 * pi * i / n;
-        for (double w : {-0.3, 0.3}) {
-            const double r = 1 + w * std::cos(u / 2);
-            m.positions.push_back({r * std::cos(u), w * std::sin(u / 2), r * std::sin(u)});
-        }
-    }
-    for (int i = 0; i < n; ++i) {
-        const uint32_t a = 2 * i, b = 2 * i + 1;
-        uint32_t c = 2 * ((i + 1) % n), d = c + 1;
-        if (i == n - 1) std::swap(c, d);  // the twist
-        m.faces.push_back({a, b, c});
-        m.faces.push_back({c, b, d});
-    }
-    return m;
-}
 
 }  // namespace
 
@@ -230,7 +210,7 @@ TEST(Reject, NonManifoldVertex) {
 }
 
 TEST(Reject, NonOrientable) {
-    const Prepared p = prepare(moebius(12));
+    const Prepared p = prepare(gen::moebius(12));
     EXPECT_EQ(p.rejection, Rejection::non_orientable);
     EXPECT_FALSE(p.detail.empty());
 }

@@ -11,25 +11,6 @@ using namespace pmtok;
 
 namespace {
 
-Mesh moebius(int n) {
-    Mesh m;
-    const double pi = std::acos(-1.0);
-    for (int i = 0; i < n; ++i) {
-        const double u = 2 * pi * i / n;
-        for (double w : {-0.3, 0.3}) {
-            const double r = 1 + w * std::cos(u / 2);
-            m.positions.push_back({r * std::cos(u), w * std::sin(u / 2), r * std::sin(u)});
-        }
-    }
-    for (int i = 0; i < n; ++i) {
-        const uint32_t a = 2 * i, b = 2 * i + 1;
-        uint32_t c = 2 * ((i + 1) % n), d = c + 1;
-        if (i == n - 1) std::swap(c, d);
-        m.faces.push_back({a, b, c});
-        m.faces.push_back({c, b, d});
-    }
-    return m;
-}
 
 // Repaired meshes must be valid and must round-trip through tokens exactly.
 void expect_usable(const Prepared& p) {
@@ -78,7 +59,7 @@ TEST(Repair, BowTieKeepsTheLargestFan) {
 }
 
 TEST(Repair, MoebiusStripLosesTheFacesThatBreakOrientation) {
-    const Mesh m = moebius(16);
+    const Mesh m = gen::moebius(16);
     EXPECT_EQ(prepare(m).rejection, Rejection::non_orientable);
     const Prepared p = prepare(m, with_repair());
     EXPECT_GE(p.report.faces_removed_by_repair, 1u);
