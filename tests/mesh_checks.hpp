@@ -20,8 +20,14 @@ struct ComponentTopology {
     bool operator==(const ComponentTopology& o) const { return euler == o.euler && boundary_loops == o.boundary_loops; }
 };
 
-// (Euler characteristic, boundary loops) of each connected component, sorted.
-inline std::vector<ComponentTopology> component_topology(const QuantizedMesh& m) {
+struct Component {
+    long euler;
+    size_t boundary_loops;
+    size_t faces;
+};
+
+// Each connected component's Euler characteristic, boundary loops and face count.
+inline std::vector<Component> components(const QuantizedMesh& m) {
     std::vector<uint32_t> parent(m.positions.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto root = [&](uint32_t v) {
@@ -42,12 +48,19 @@ inline std::vector<ComponentTopology> component_topology(const QuantizedMesh& m)
         }
         parts[part_of[r]].faces.push_back(f);
     }
-    std::vector<ComponentTopology> out;
+    std::vector<Component> out;
     for (const QuantizedMesh& part : parts) {
         const Prepared p = clean(part);
         EXPECT_TRUE(p.accepted()) << p.detail;
-        out.push_back({p.report.euler_characteristic, p.report.boundary_loops});
+        out.push_back({p.report.euler_characteristic, p.report.boundary_loops, part.faces.size()});
     }
+    return out;
+}
+
+// (Euler characteristic, boundary loops) of each connected component, sorted.
+inline std::vector<ComponentTopology> component_topology(const QuantizedMesh& m) {
+    std::vector<ComponentTopology> out;
+    for (const Component& c : components(m)) out.push_back({c.euler, c.boundary_loops});
     std::sort(out.begin(), out.end());
     return out;
 }

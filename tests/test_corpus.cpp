@@ -10,6 +10,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
+#include "mesh_checks.hpp"
 #include "pmtok/pipeline.hpp"
 
 using namespace pmtok;
@@ -30,7 +31,8 @@ std::vector<std::string> corpus_files() {
 
 struct EngineTotals {
     size_t accepted = 0, exact = 0, faces = 0, base_faces = 0, vsplits = 0, boundary = 0, tokens = 0;
-    size_t closed_above_tetrahedron = 0;
+    size_t spheres = 0, spheres_above_tetrahedron = 0;  // closed genus-0 components of M0
+    size_t disks = 0, disks_above_triangle = 0;           // open components with one boundary loop
     double seconds = 0;
 };
 
@@ -72,6 +74,10 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
             t.vsplits += r.stats.vsplits;
             t.boundary += r.stats.boundary_vsplits;
             t.tokens += r.stats.tokens;
+            for (const checks::Component& c : checks::components(r.progressive.base)) {
+                if (c.euler == 2 && c.boundary_loops == 0) ++t.spheres, t.spheres_above_tetrahedron += c.faces > 4;
+                if (c.euler == 1 && c.boundary_loops == 1) ++t.disks, t.disks_above_triangle += c.faces > 1;
+            }
         }
     }
     std::cout << "corpus: " << files.size() << " files, " << unreadable << " unreadable\n";
@@ -81,7 +87,10 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
                   << ", mean faces M " << double(t.faces) / t.accepted << ", mean faces M0 "
                   << double(t.base_faces) / t.accepted << ", boundary split share "
                   << double(t.boundary) / std::max<size_t>(1, t.vsplits) << ", tokens/MeshXL "
-                  << double(t.tokens) / (9.0 * t.faces) << ", seconds " << t.seconds << "\n";
+                  << double(t.tokens) / (9.0 * t.faces) << ", seconds " << t.seconds << "\n"
+                  << "    geometry stopped early: " << t.spheres_above_tetrahedron << " of " << t.spheres
+                  << " closed genus-0 components end above a tetrahedron, " << t.disks_above_triangle << " of "
+                  << t.disks << " disks above one triangle\n";
         EXPECT_EQ(t.exact, t.accepted);
     }
 }
