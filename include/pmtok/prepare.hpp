@@ -84,7 +84,8 @@ Augmentation random_augmentation(uint64_t seed, uint64_t key, uint32_t variant);
 void augment(Mesh& normalized, const Augmentation& a);
 
 struct PrepareOptions {
-    uint32_t bins = 128;
+    PrepareOptions(uint32_t bins_ = 128) : bins(bins_) {}  // so prepare(mesh, {256}) reads well
+    uint32_t bins;
     Augmentation augmentation;  // identity by default
     // Make meshes usable that cleaning alone rejects by removing faces (never by duplicating
     // vertices): on an edge with more than two faces keep one consistently oriented pair; at a bow-tie

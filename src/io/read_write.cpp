@@ -1,0 +1,292 @@
+// Format dispatch, whole-file reading, atomic writing, and the helpers shared by the format files.
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <stdexcept>
+#include <string>
+
+#include "io/formats.hpp"
+#include "pmtok/io.hpp"
+
+namespace pmtok {
+
+namespace io {
+
+void fail(ErrorKind kind, const std::string& path, const std::string& what) { throw Error(kind, path + ": " + what); }
+
+std::string excerpt(std::string_view token) {
+    std::string s;
+    const size_t limit = 32;
+    for (size_t i = 0; i < token.size() && i < limit; ++i) {
+        unsigned char c = static_cast<unsigned char>(token[i]);
+        s += (c >= 0x20 && c < 0x7f) ? char(c) : '?';
+    }
+    if (token.size() > limit) s += "...";
+    return s;
+}
+
+void check_face_indices(const std::string& path, const Mesh& mesh) {
+    const size_t n = mesh.positions.size();
+    for (size_t f = 0; f < mesh.faces.size(); ++f) {
+        for (uint32_t v : mesh.faces[f]) {
+            if (v >= n) {
+                parse_error(path, "face " + std::to_string(f) + " references vertex " + std::to_string(v) +
+                                      " but there are only " + std::to_string(n) + " vertices");
+            }
+        }
+    }
+}
+
+const char* parse_double_slow(const char* p, const char* end, double& out) {
+    // Only reached for numbers out of double's range; strtod gives the conventional inf / 0.
+    std::string copy(p, end);
+    char* stop = nullptr;
+    errno = 0;
+    out = std::strtod(copy.c_str(), &stop);
+    if (stop == copy.c_str()) return nullptr;
+    return p + (stop - copy.c_str());
+}
+
+std::string_view check_text(const std::string& path, std::string_view data, const char* what) {
+    if (data.size() >= 2) {
+        unsigned char a = static_cast<unsigned char>(data[0]), b = static_cast<unsigned char>(data[1]);
+        if ((a == 0xFE && b == 0xFF) || (a == 0xFF && b == 0xFE)) {
+            parse_error(path,
+                        std::string("UTF-16 encoded text is not supported (") + what + " must be ASCII or UTF-8)");
+        }
+    }
+    const size_t probe = data.size() < 1024 ? data.size() : 1024;
+    if (std::memchr(data.data(), 0, probe) != nullptr) {
+        // UTF-16 without a byte order mark has a NUL in every other byte of ASCII text.
+        size_t zeros = 0;
+        for (size_t i = 0; i < probe; ++i) zeros += data[i] == 0;
+        if (zeros * 3 >= probe) {
+            parse_error(path, std::string("looks like UTF-16/UTF-32 encoded text, which is not supported (") + what +
+                                  " must be ASCII or UTF-8)");
+        }
+        parse_error(path, std::string("contains NUL bytes: binary data, not ") + what + " text");
+    }
+    if (data.size() >= 3 && static_cast<unsigned char>(data[0]) == 0xEF &&
+        static_cast<unsigned char>(data[1]) == 0xBB && static_cast<unsigned char>(data[2]) == 0xBF) {
+        data.remove_prefix(3);
+    }
+    return data;
+}
+
+namespace {
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+// The whole file in memory: mapped when large (no copy, no zero fill), otherwise one bulk read.
+class FileData {
+public:
+    explicit FileData(const std::string& path) {
+        int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) fail(ErrorKind::io, path, "cannot open: " + errno_text(errno));
+        try {
+            load(path, fd);
+        } catch (...) {
+            ::close(fd);
+            throw;
+        }
+        ::close(fd);
+    }
+    ~FileData() {
+        if (map_ != nullptr) ::munmap(map_, size_);
+    }
+    FileData(const FileData&) = delete;
+    FileData& operator=(const FileData&) = delete;
+
+    std::string_view view() const {
+        return map_ != nullptr ? std::string_view(static_cast<const char*>(map_), size_)
+                               : std::string_view(buf_.get(), size_);
+    }
+
+private:
+    void load(const std::string& path, int fd) {
+        struct stat st;
+        if (::fstat(fd, &st) != 0) fail(ErrorKind::io, path, "cannot stat: " + errno_text(errno));
+        if (S_ISDIR(st.st_mode)) fail(ErrorKind::io, path, "is a directory");
+        constexpr size_t kMapFrom = size_t(1) << 20;
+        if (S_ISREG(st.st_mode) && size_t(st.st_size) >= kMapFrom) {
+            void* m = ::mmap(nullptr, size_t(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+            if (m != MAP_FAILED) {
+                map_ = m;
+                size_ = size_t(st.st_size);
+                return;
+            }
+        }
+        // One spare byte, so that the read reaching the end is seen without growing the buffer;
+        // files of unknown size (pipes, /proc) grow it as needed.
+        size_t capacity = st.st_size > 0 ? size_t(st.st_size) + 1 : 65536;
+        try {
+            buf_.reset(new char[capacity]);
+        } catch (const std::bad_alloc&) {
+            fail(ErrorKind::io, path, "file too large to read into memory");
+        }
+        for (;;) {
+            if (size_ == capacity) {
+                std::unique_ptr<char[]> bigger(new char[capacity * 2]);
+                std::memcpy(bigger.get(), buf_.get(), size_);
+                buf_ = std::move(bigger);
+                capacity *= 2;
+            }
+            ssize_t n = ::read(fd, buf_.get() + size_, capacity - size_);
+            if (n == 0) break;
+            if (n < 0) {
+                if (errno == EINTR) continue;
+                fail(ErrorKind::io, path, "read error: " + errno_text(errno));
+            }
+            size_ += size_t(n);
+        }
+    }
+
+    void* map_ = nullptr;
+    std::unique_ptr<char[]> buf_;
+    size_t size_ = 0;
+};
+
+bool write_all(int fd, const char* p, size_t n) {
+    while (n > 0) {
+        ssize_t w = ::write(fd, p, n);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            return false;
+        }
+        p += w;
+        n -= size_t(w);
+    }
+    return true;
+}
+
+// Writes bytes to a unique temporary file next to path, then renames it over path.
+void atomic_write(const std::string& path, const std::string& bytes) {
+    static std::atomic<unsigned long> counter{0};
+    std::string tmp;
+    int fd = -1;
+    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+        unsigned long n = counter.fetch_add(1, std::memory_order_relaxed);
+        tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
+        // 0666 minus the umask, like any created file.
+        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd < 0 && errno != EEXIST) break;
+    }
+    if (fd < 0) fail(ErrorKind::io, path, "cannot create temporary file " + tmp + ": " + errno_text(errno));
+    if (!write_all(fd, bytes.data(), bytes.size())) {
+        int e = errno;
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        fail(ErrorKind::io, path, "write error: " + errno_text(e));
+    }
+    if (::close(fd) != 0) {
+        int e = errno;
+        ::unlink(tmp.c_str());
+        fail(ErrorKind::io, path, "write error: " + errno_text(e));
+    }
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+        int e = errno;
+        ::unlink(tmp.c_str());
+        fail(ErrorKind::io, path, "cannot rename temporary file into place: " + errno_text(e));
+    }
+}
+
+}  // namespace
+}  // namespace io
+
+MeshFormat format_from_path(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return MeshFormat::unknown;
+    std::string ext;
+    for (size_t i = dot + 1; i < path.size(); ++i) ext += io::ascii_lower(path[i]);
+    if (ext == "obj") return MeshFormat::obj;
+    if (ext == "ply") return MeshFormat::ply;
+    if (ext == "off") return MeshFormat::off;
+    if (ext == "stl") return MeshFormat::stl;
+    if (ext == "gltf") return MeshFormat::gltf;
+    if (ext == "glb") return MeshFormat::glb;
+    return MeshFormat::unknown;
+}
+
+const char* to_string(MeshFormat format) {
+    switch (format) {
+        case MeshFormat::unknown: return "unknown";
+        case MeshFormat::obj: return "obj";
+        case MeshFormat::ply: return "ply";
+        case MeshFormat::off: return "off";
+        case MeshFormat::stl: return "stl";
+        case MeshFormat::gltf: return "gltf";
+        case MeshFormat::glb: return "glb";
+    }
+    return "unknown";
+}
+
+Mesh read_mesh(const std::string& path, ReadReport* report) {
+    const MeshFormat format = format_from_path(path);
+    if (format == MeshFormat::unknown) {
+        io::fail(ErrorKind::unsupported, path, "unknown file extension (expected .obj .ply .off .stl .gltf or .glb)");
+    }
+    const io::FileData file(path);
+    const std::string_view data = file.view();
+    if (data.empty()) io::parse_error(path, "empty file");
+    ReadReport r;
+    r.format = format;
+    Mesh mesh;
+    try {
+        switch (format) {
+            case MeshFormat::obj: mesh = io::read_obj(path, data, r); break;
+            case MeshFormat::ply: mesh = io::read_ply(path, data, r); break;
+            case MeshFormat::off: mesh = io::read_off(path, data, r); break;
+            case MeshFormat::stl: mesh = io::read_stl(path, data, r); break;
+            case MeshFormat::gltf: mesh = io::read_gltf(path, data, false, r); break;
+            case MeshFormat::glb: mesh = io::read_gltf(path, data, true, r); break;
+            case MeshFormat::unknown: break;
+        }
+    } catch (const std::bad_alloc&) {
+        io::parse_error(path, "mesh too large to hold in memory");
+    } catch (const std::length_error&) {
+        io::parse_error(path, "mesh too large to hold in memory");
+    }
+    if (report) *report = r;
+    return mesh;
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+    const MeshFormat format = format_from_path(path);
+    const size_t n = mesh.positions.size();
+    if (n > UINT32_MAX) io::fail(ErrorKind::invalid_argument, path, "too many positions to write");
+    for (size_t f = 0; f < mesh.faces.size(); ++f) {
+        for (uint32_t v : mesh.faces[f]) {
+            if (v >= n) {
+                io::fail(ErrorKind::invalid_argument, path,
+                         "face " + std::to_string(f) + " references vertex " + std::to_string(v) +
+                             " but the mesh has " + std::to_string(n) + " positions");
+            }
+        }
+    }
+    std::string bytes;
+    switch (format) {
+        case MeshFormat::obj: bytes = io::encode_obj(mesh); break;
+        case MeshFormat::ply: bytes = io::encode_ply(mesh); break;
+        case MeshFormat::off: bytes = io::encode_off(mesh); break;
+        case MeshFormat::stl: bytes = io::encode_stl(mesh); break;
+        case MeshFormat::glb: bytes = io::encode_glb(mesh); break;
+        case MeshFormat::gltf:
+            io::fail(ErrorKind::invalid_argument, path, "writing .gltf is not supported (write .glb)");
+        case MeshFormat::unknown:
+            io::fail(ErrorKind::invalid_argument, path,
+                     "unknown file extension for writing (expected .obj .ply .off .stl or .glb)");
+    }
+    io::atomic_write(path, bytes);
+}
+
+}  // namespace pmtok
