@@ -1,0 +1,62 @@
+// Turns a list of meshes into training shards (docs/dataset.md): for every (input, variant) unit,
+// read, augment, prepare (optionally repair), simplify, serialize, optionally verify; sequences are
+// concatenated into NumPy shards with their offsets, and every unit gets a manifest line. The output
+// is deterministic (the same bytes whatever the thread count) and a rerun resumes where an
+// interrupted one stopped.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pmtok/progressive.hpp"
+
+namespace pmtok {
+
+struct DatasetOptions {
+    uint32_t bins = 128;
+    Engine engine = Engine::fast;
+    size_t max_faces = 0;         // skip inputs with more faces as read (0: no limit)
+    size_t max_tokens = 0;        // truncate sequences to this length (0: no limit)
+    size_t shard_size = 1000;     // (input, variant) units per shard
+    uint32_t slice = 0;           // process only slice `slice` of `slices`: inputs i with i % slices == slice
+    uint32_t slices = 1;
+    uint32_t variants = 1;        // augmented variants per input; variant 0 is the original mesh
+    uint64_t seed = 0;            // augmentation seed
+    bool repair = false;
+    double repair_max = 0.05;
+    bool verify = false;          // decode every sequence and check it before writing
+    unsigned jobs = 1;
+    size_t stop_after_shards = 0;  // fault injection for tests: stop (as if killed) after writing N shards
+};
+
+struct DatasetProgress {
+    size_t done = 0, total = 0, rejected = 0, errors = 0;
+    double seconds = 0;
+};
+
+struct DatasetSummary {
+    size_t units = 0;                        // (input, variant) pairs in this slice
+    std::map<std::string, size_t> status;    // ok / rejected / error / skipped
+    std::map<std::string, size_t> reasons;   // rejection and error reasons
+    size_t shards = 0, shards_reused = 0;
+    size_t sequences = 0, tokens = 0, faces = 0, truncated = 0;
+    double seconds = 0;
+    bool interrupted = false;                // stop_after_shards took effect
+};
+
+// Writes into out_dir (created if missing): tokens-NNNNN.npy, offsets-NNNNN.npy, manifest-NNNNN.jsonl
+// per shard, then manifest.jsonl, vocab.json, summary.json. Shards already complete from an earlier
+// run with the same inputs and options are reused. Throws pmtok::Error(io) when out_dir cannot be
+// written, and pmtok::Error(invalid_argument) when out_dir holds a run with other inputs or options.
+DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
+                             const DatasetOptions& options,
+                             const std::function<void(const DatasetProgress&)>& progress = {});
+
+// FNV-1a 64 of a file's bytes: the content hash in the manifest and the augmentation key.
+uint64_t content_hash(const std::string& path);
+
+}  // namespace pmtok

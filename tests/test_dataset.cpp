@@ -1,0 +1,184 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "generators.hpp"
+#include "pmtok/dataset.hpp"
+#include "pmtok/error.hpp"
+#include "pmtok/io.hpp"
+#include "pmtok/pipeline.hpp"
+#include "pmtok/token_file.hpp"
+
+using namespace pmtok;
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::vector<Json> manifest(const fs::path& dir) {
+    std::vector<Json> out;
+    std::istringstream lines(slurp(dir / "manifest.jsonl"));
+    for (std::string line; std::getline(lines, line);) out.push_back(Json::parse(line));
+    return out;
+}
+
+// Every file of a run except summary.json (whose timing block differs between runs).
+std::map<std::string, std::string> files(const fs::path& dir) {
+    std::map<std::string, std::string> out;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename() != "summary.json") out[e.path().filename().string()] = slurp(e.path());
+    Json s = Json::parse(slurp(dir / "summary.json"));
+    s.erase("timing");
+    out["summary.json"] = s.dump();
+    return out;
+}
+
+class Dataset : public ::testing::Test {
+protected:
+    void SetUp() override {
+        root = fs::temp_directory_path() / ("pmtok_dataset_" + std::to_string(::getpid()));
+        fs::remove_all(root);
+        fs::create_directories(root / "in");
+        const std::vector<std::pair<std::string, Mesh>> meshes = {
+            {"a_sphere.obj", gen::icosphere(2)}, {"b_torus.ply", gen::torus(10, 6)}, {"c_grid.off", gen::grid(6)},
+            {"d_fan.stl", gen::open_fan(7)},     {"e_octa.glb", gen::octahedron()}, {"f_moebius.obj", gen::moebius(14)}};
+        for (const auto& [name, mesh] : meshes) {
+            write_mesh((root / "in" / name).string(), mesh);
+            inputs.push_back((root / "in" / name).string());
+        }
+        std::ofstream(root / "in" / "g_broken.obj") << "v 0 0 0\nf 1 2 3\n";  // index out of range
+        inputs.push_back((root / "in" / "g_broken.obj").string());
+    }
+    void TearDown() override { fs::remove_all(root); }
+
+    DatasetOptions options(unsigned jobs = 1) const {
+        DatasetOptions o;
+        o.shard_size = 3;
+        o.jobs = jobs;
+        return o;
+    }
+
+    fs::path root;
+    std::vector<std::string> inputs;
+};
+
+}  // namespace
+
+TEST_F(Dataset, ShardsHoldExactlyThePerMeshEncodings) {
+    DatasetOptions o = options();
+    o.verify = true;
+    const DatasetSummary s = build_dataset(inputs, (root / "out").string(), o);
+    EXPECT_EQ(s.units, 7u);
+    EXPECT_EQ(s.shards, 3u);
+    EXPECT_EQ(s.status.at("ok"), 5u);
+    EXPECT_EQ(s.status.at("rejected"), 1u);  // the Moebius strip
+    EXPECT_EQ(s.status.at("error"), 1u);     // the broken file
+    EXPECT_EQ(s.reasons.at("non_orientable"), 1u);
+    const std::vector<Json> lines = manifest(root / "out");
+    ASSERT_EQ(lines.size(), 7u);
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const Json& line = lines[i];
+        EXPECT_EQ(line["input"], inputs[i]);
+        if (line["status"] != "ok") {
+            EXPECT_TRUE(line["shard"].is_null());
+            continue;
+        }
+        const size_t shard = line["shard"], index = line["index"];
+        char name[32];
+        std::snprintf(name, sizeof name, "%05zu", shard);
+        const std::vector<uint16_t> tokens = read_npy_u16((root / "out" / ("tokens-" + std::string(name) + ".npy")).string());
+        const std::vector<uint64_t> offsets = read_npy_u64((root / "out" / ("offsets-" + std::string(name) + ".npy")).string());
+        ASSERT_LT(index + 1, offsets.size());
+        const std::vector<Token> stored(tokens.begin() + long(offsets[index]), tokens.begin() + long(offsets[index + 1]));
+        EXPECT_EQ(stored, encode_file(inputs[i]).tokens) << inputs[i];
+        EXPECT_EQ(line["tokens"], stored.size());
+    }
+    EXPECT_EQ(Vocabulary::from_json(slurp(root / "out" / "vocab.json")), Vocabulary{});
+    const Json summary = Json::parse(slurp(root / "out" / "summary.json"));
+    EXPECT_EQ(summary["sequences"], 5);
+    EXPECT_TRUE(summary.contains("timing"));
+}
+
+TEST_F(Dataset, SameBytesWhateverTheThreadCount) {
+    build_dataset(inputs, (root / "one").string(), options(1));
+    build_dataset(inputs, (root / "two").string(), options(2));
+    EXPECT_EQ(files(root / "one"), files(root / "two"));
+}
+
+TEST_F(Dataset, SlicesCoverTheInputsExactlyOnce) {
+    std::multiset<std::string> seen;
+    for (uint32_t k = 0; k < 3; ++k) {
+        DatasetOptions o = options();
+        o.slice = k, o.slices = 3;
+        build_dataset(inputs, (root / ("slice" + std::to_string(k))).string(), o);
+        for (const Json& line : manifest(root / ("slice" + std::to_string(k)))) seen.insert(line["input"]);
+    }
+    EXPECT_EQ(seen, std::multiset<std::string>(inputs.begin(), inputs.end()));
+    DatasetOptions bad = options();
+    bad.slice = 3, bad.slices = 3;
+    EXPECT_THROW(build_dataset(inputs, (root / "bad").string(), bad), Error);
+}
+
+TEST_F(Dataset, ResumeAfterACrashGivesTheSameBytes) {
+    build_dataset(inputs, (root / "clean").string(), options());
+    DatasetOptions crash = options(2);
+    crash.stop_after_shards = 1;
+    const DatasetSummary first = build_dataset(inputs, (root / "resumed").string(), crash);
+    EXPECT_TRUE(first.interrupted);
+    EXPECT_FALSE(fs::exists(root / "resumed" / "manifest.jsonl"));
+    std::ofstream(root / "resumed" / "tokens-00001.npy.tmp-99") << "half written";  // a killed writer's leftover
+    const DatasetSummary second = build_dataset(inputs, (root / "resumed").string(), options());
+    EXPECT_FALSE(second.interrupted);
+    EXPECT_EQ(second.shards_reused, 1u);
+    EXPECT_EQ(files(root / "clean"), files(root / "resumed"));
+    // Other options in the same directory are refused rather than mixed in.
+    DatasetOptions other = options();
+    other.bins = 256;
+    EXPECT_THROW(build_dataset(inputs, (root / "resumed").string(), other), Error);
+}
+
+TEST_F(Dataset, AugmentedVariantsAreReproducibleAndVariantZeroIsTheOriginal) {
+    DatasetOptions o = options();
+    o.variants = 3;
+    o.seed = 11;
+    o.repair = true;  // the Moebius strip becomes usable (it loses 1-2 of its 28 faces)
+    o.repair_max = 0.2;
+    build_dataset(inputs, (root / "aug").string(), o);
+    build_dataset(inputs, (root / "aug2").string(), o);
+    EXPECT_EQ(files(root / "aug"), files(root / "aug2"));
+    const std::vector<Json> lines = manifest(root / "aug");
+    ASSERT_EQ(lines.size(), 21u);
+    EXPECT_EQ(lines[0]["variant"], 0);
+    EXPECT_EQ(lines[0]["tokens"], encode_file(inputs[0]).tokens.size());
+    size_t repaired = 0;
+    for (const Json& line : lines) repaired += line["status"] == "ok" && line["repair_removed"].get<size_t>() > 0;
+    EXPECT_GE(repaired, 3u);  // three variants of the Moebius strip
+    o.seed = 12;
+    build_dataset(inputs, (root / "aug3").string(), o);
+    EXPECT_NE(files(root / "aug"), files(root / "aug3"));
+}
+
+TEST_F(Dataset, FaceLimitSkipsAndTokenLimitTruncates) {
+    DatasetOptions o = options();
+    o.max_faces = 100;
+    o.max_tokens = 200;
+    const DatasetSummary s = build_dataset(inputs, (root / "limits").string(), o);
+    EXPECT_EQ(s.status.at("skipped"), 2u);  // the sphere (320 faces) and torus (120) exceed 100
+    for (const Json& line : manifest(root / "limits"))
+        if (line["status"] == "ok") {
+            EXPECT_LE(line["tokens"].get<size_t>(), 200u);
+        }
+    EXPECT_GE(s.truncated, 1u);
+}
