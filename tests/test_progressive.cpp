@@ -37,16 +37,19 @@ void expect_valid_progressive(const QuantizedMesh& input, Engine engine, size_t 
         std::string detail;
         ASSERT_EQ(check_oriented_manifold(level, &detail), Rejection::none) << "level " << k << ": " << detail;
         ASSERT_FALSE(checks::has_zero_area_face(level)) << "level " << k;
-        if (k % every == 0 || k == n) ASSERT_EQ(checks::component_topology(level), topology) << "level " << k;
+        if (k % every == 0 || k == n) {
+            ASSERT_EQ(checks::component_topology(level), topology) << "level " << k;
+        }
         if (k == n) break;
         // Refine, check that moved faces kept their side, coarsen back to the identical mesh, refine again.
         const std::vector<Triangle> before = cursor.faces();
         const std::vector<GridPoint> positions_before = cursor.positions();
         ASSERT_TRUE(cursor.refine());
-        for (size_t f = 0; f < before.size(); ++f)
-            if (before[f] != cursor.faces()[f])
-                ASSERT_GT(dot(normal(positions_before, before[f]), normal(cursor.positions(), cursor.faces()[f])), 0)
-                    << "split " << k << " flips face " << f;
+        for (size_t f = 0; f < before.size(); ++f) {
+            if (before[f] == cursor.faces()[f]) continue;
+            ASSERT_GT(dot(normal(positions_before, before[f]), normal(cursor.positions(), cursor.faces()[f])), 0)
+                << "split " << k << " flips face " << f;
+        }
         ASSERT_TRUE(cursor.coarsen());
         ASSERT_EQ(cursor.faces(), before) << "coarsen after refine at level " << k;
         ASSERT_EQ(cursor.positions(), positions_before);

@@ -256,7 +256,9 @@ TEST(Mask, RandomWalksStayValidAndNeverStall) {
                 prefix.push_back(t);
                 if (d.at_split_boundary()) {
                     ASSERT_TRUE(d.last_split_is_manifold());
-                    if (d.splits_applied() % 50 == 0) ASSERT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
+                    if (d.splits_applied() % 50 == 0) {
+                        ASSERT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
+                    }
                 }
             }
             ASSERT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
