@@ -62,8 +62,11 @@ struct Decoder::State {
 
     // Split phase.
     ReplayMesh mesh;
-    std::vector<uint32_t> count_x;      // vertices per x value
-    FlatMap64<uint32_t> count_xy;       // vertices per (x, y)
+    // Occupied positions by prefix, so masks cost what they output rather than bins lookups:
+    std::vector<uint32_t> count_x;              // vertices per x value
+    std::vector<std::vector<uint16_t>> ys_of;   // per x: the distinct y values present
+    FlatMap64<uint32_t> column_of;              // (x, y) -> index into zs_of
+    std::vector<std::vector<uint16_t>> zs_of;   // per (x, y) column: the z values present
     std::vector<uint32_t> ring;         // neighbours of s
     bool ring_boundary = false;
     uint32_t s = kNil, l = kNil, r = kNil;
@@ -145,6 +148,7 @@ struct Decoder::State {
         base = QuantizedMesh{vocab.bins, base_positions, base_faces};
         mesh = ReplayMesh(base);
         count_x.assign(vocab.bins, 0);
+        ys_of.assign(vocab.bins, {});
         for (const GridPoint& p : base_positions) add_count(p);
         phase = Phase::splits;
         // M0's bookkeeping is no longer needed.
@@ -156,11 +160,20 @@ struct Decoder::State {
 
     void add_count(const GridPoint& p) {
         ++count_x[p[0]];
-        ++*count_xy.insert(xy_key(p[0], p[1]), 0).first;
+        auto [column, fresh] = column_of.insert(xy_key(p[0], p[1]), uint32_t(zs_of.size()));
+        if (fresh) {
+            zs_of.emplace_back();
+            ys_of[p[0]].push_back(p[1]);
+        }
+        zs_of[*column].push_back(p[2]);
+    }
+    const std::vector<uint16_t>* column(uint16_t x, uint16_t y) const {
+        const uint32_t* c = column_of.find(xy_key(x, y));
+        return c ? &zs_of[*c] : nullptr;
     }
     uint32_t xy_count(uint16_t x, uint16_t y) const {
-        const uint32_t* n = count_xy.find(xy_key(x, y));
-        return n ? *n : 0;
+        const std::vector<uint16_t>* zs = column(x, y);
+        return zs ? uint32_t(zs->size()) : 0;
     }
     bool grid_full() const { return uint64_t(mesh.positions().size()) >= uint64_t(vocab.bins) * vocab.bins * vocab.bins; }
 
@@ -319,8 +332,13 @@ struct Decoder::State {
     // ---- the mask ----------------------------------------------------------------------------
 
     void allow(uint64_t* mask, Token t) const { mask[t >> 6] |= uint64_t(1) << (t & 63); }
-    void allow_coords(uint64_t* mask) const {
-        for (uint32_t q = 0; q < vocab.bins; ++q) allow(mask, vocab.coord(uint16_t(q)));
+    void forbid(uint64_t* mask, Token t) const { mask[t >> 6] &= ~(uint64_t(1) << (t & 63)); }
+    void allow_coords(uint64_t* mask) const {  // bits [coord_offset, coord_offset + bins), a word at a time
+        size_t lo = vocab.coord_offset;
+        const size_t hi = lo + vocab.bins;
+        for (; lo < hi && (lo & 63); ++lo) mask[lo >> 6] |= uint64_t(1) << (lo & 63);
+        for (; lo + 64 <= hi; lo += 64) mask[lo >> 6] = ~uint64_t(0);
+        for (; lo < hi; ++lo) mask[lo >> 6] |= uint64_t(1) << (lo & 63);
     }
     void allow_ring(uint64_t* mask, int first, uint32_t exclude) const {
         const int k = slot - first;
@@ -359,9 +377,25 @@ struct Decoder::State {
             case 6: case 7: case 8:
                 if (slot == 6 && ring_boundary && l != kNil) allow(mask, vocab.nil);
                 return allow_ring(mask, 6, l);
-            default:
+            case 1:
+                for (uint16_t y : ys_of[pending[0]]) allow(mask, vocab.coord(y));
+                return;
+            case 2:
+                for (uint16_t z : *column(pending[0], pending[1])) allow(mask, vocab.coord(z));
+                return;
+            case 9:
                 for (uint32_t q = 0; q < vocab.bins; ++q)
-                    if (check_split_coord(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
+                    if (uint64_t(count_x[q]) < uint64_t(vocab.bins) * vocab.bins) allow(mask, vocab.coord(uint16_t(q)));
+                return;
+            case 10:  // every y but those whose column is full
+                allow_coords(mask);
+                for (uint16_t y : ys_of[pending[9]])
+                    if (xy_count(pending[9], y) >= vocab.bins) forbid(mask, vocab.coord(y));
+                return;
+            default:  // 11: every z not taken
+                allow_coords(mask);
+                if (const std::vector<uint16_t>* zs = column(pending[9], pending[10]))
+                    for (uint16_t z : *zs) forbid(mask, vocab.coord(z));
         }
     }
 };
