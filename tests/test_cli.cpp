@@ -1,0 +1,467 @@
+// End-to-end tests of the pmtok command-line tool: they run the built binary (PMTOK_CLI).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "generators.hpp"
+#include "pmtok/error.hpp"
+#include "pmtok/io.hpp"
+#include "pmtok/prepare.hpp"
+#include "pmtok/token_file.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace pmtok;
+
+namespace {
+
+const std::string kData = PMTOK_DATA_DIR;
+const std::string kBunny = kData + "/bunny.obj";
+
+class TempDir {
+public:
+    TempDir() {
+        static int counter = 0;
+        path_ = fs::temp_directory_path() /
+                ("pmtok-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+        fs::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    std::string file(const std::string& name) const { return (path_ / name).string(); }
+    const fs::path& path() const { return path_; }
+
+private:
+    fs::path path_;
+};
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void spit(const std::string& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+struct CliRun {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `pmtok ARGS` (args already quoted as needed) in `cwd`, capturing stdout and stderr.
+CliRun pmtok_run(const TempDir& dir, const std::string& args) {
+    const std::string out = dir.file(".stdout"), err = dir.file(".stderr");
+    const std::string cmd = "cd " + quote(dir.path().string()) + " && " + quote(PMTOK_CLI) + " " + args + " > " +
+                            quote(out) + " 2> " + quote(err) + " < /dev/null";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+}
+
+void write_obj(const std::string& path, const Mesh& m) {
+    std::ofstream out(path);
+    for (const Vec3& p : m.positions) out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+    for (const Triangle& f : m.faces) out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+}
+
+// Three triangles on one edge.
+Mesh non_manifold() {
+    return {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}};
+}
+
+// The oriented faces of a mesh as sorted position triples, each rotated to start at its smallest corner:
+// equal exactly when the meshes are equal as sets of oriented faces over positions.
+using FaceKey = std::array<GridPoint, 3>;
+std::vector<FaceKey> face_set(const std::vector<GridPoint>& positions, const std::vector<Triangle>& faces) {
+    std::vector<FaceKey> out;
+    for (const Triangle& f : faces) {
+        FaceKey k = {positions[f[0]], positions[f[1]], positions[f[2]]};
+        std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+        out.push_back(k);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// A mesh written with --grid read back: its coordinates must be integers on the grid.
+std::vector<FaceKey> grid_face_set(const Mesh& m, uint32_t bins) {
+    std::vector<GridPoint> positions;
+    for (const Vec3& p : m.positions) {
+        GridPoint g{};
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_EQ(p[i], std::round(p[i]));
+            EXPECT_GE(p[i], 0);
+            EXPECT_LT(p[i], bins);
+            g[i] = uint16_t(std::lround(p[i]));
+        }
+        positions.push_back(g);
+    }
+    return face_set(positions, m.faces);
+}
+
+// A mesh written dequantized read back: every coordinate in [-1, 1] and quantizes back to the grid.
+std::vector<FaceKey> dequantized_face_set(const Mesh& m, uint32_t bins) {
+    std::vector<GridPoint> positions;
+    for (const Vec3& p : m.positions) {
+        GridPoint g{};
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_GE(p[i], -1.0);
+            EXPECT_LE(p[i], 1.0);
+            g[i] = quantize_coordinate(p[i], bins);
+        }
+        positions.push_back(g);
+    }
+    return face_set(positions, m.faces);
+}
+
+json parse_json(const std::string& text) {
+    try {
+        return json::parse(text);
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "not JSON: " << e.what() << "\n" << text;
+        return json();
+    }
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+    TempDir dir;
+    CliRun r = pmtok_run(dir, "--version");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_EQ(r.out, "pmtok 0.1.0\n");
+    r = pmtok_run(dir, "--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("Usage"), std::string::npos);
+    for (const char* sub : {"info", "encode", "decode", "roundtrip", "stats", "lod"}) {
+        r = pmtok_run(dir, std::string(sub) + " --help");
+        EXPECT_EQ(r.code, 0) << sub;
+        EXPECT_NE(r.out.find(std::string("pmtok ") + sub), std::string::npos) << sub << "\n" << r.out;
+        EXPECT_TRUE(r.err.empty()) << r.err;
+    }
+}
+
+TEST(Cli, UsageErrorsExitOne) {
+    TempDir dir;
+    const std::vector<std::string> cases = {"", "frob", "encode", "encode " + quote(kBunny) + " --bins 1",
+                                   "encode " + quote(kBunny) + " --bins 65532",
+                                   "encode " + quote(kBunny) + " --bins many",
+                                   "encode " + quote(kBunny) + " --engine slow",
+                                   "encode " + quote(kBunny) + " --format csv", "roundtrip " + quote(kBunny) + " --jobs 0",
+                                   "decode t.json -o x.obj --splits 1 --faces 2", "decode t.json -o x.xyz",
+                                   "lod " + quote(kBunny) + " -o out --levels 0", "info --no-such-option a.obj"};
+    for (const std::string& args : cases) {
+        const CliRun r = pmtok_run(dir, args);
+        EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
+        EXPECT_EQ(r.err.rfind("pmtok: ", 0), 0u) << args << "\n" << r.err;
+        EXPECT_TRUE(r.out.empty()) << args;
+    }
+}
+
+TEST(Cli, EncodeDecodeEveryMeshFormatExactly) {
+    TempDir dir;
+    PrepareOptions options;
+    options.bins = 128;
+    const Prepared expected = prepare(read_mesh(kBunny), options);
+    ASSERT_TRUE(expected.accepted());
+    const auto expected_faces = face_set(expected.mesh.positions, expected.mesh.faces);
+
+    CliRun r = pmtok_run(dir, "encode " + quote(kBunny) + " -o t.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.out.empty());  // quiet on success
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const TokenFile tf = read_token_file(dir.file("t.json"));
+    ASSERT_TRUE(tf.has_stats);
+    EXPECT_EQ(tf.source, kBunny);
+    EXPECT_EQ(tf.stats.faces, expected.mesh.faces.size());
+    EXPECT_EQ(tf.stats.tokens, tf.tokens.size());
+
+    for (const char* ext : {"obj", "ply", "off", "stl", "glb"}) {
+        const std::string grid = std::string("grid.") + ext, unit = std::string("unit.") + ext;
+        r = pmtok_run(dir, "decode t.json -o " + grid + " --grid");
+        ASSERT_EQ(r.code, 0) << ext << ": " << r.err;
+        EXPECT_TRUE(r.out.empty() && r.err.empty()) << ext;
+        EXPECT_EQ(grid_face_set(read_mesh(dir.file(grid)), 128), expected_faces) << ext;
+        r = pmtok_run(dir, "decode t.json -o " + unit);
+        ASSERT_EQ(r.code, 0) << ext << ": " << r.err;
+        EXPECT_EQ(dequantized_face_set(read_mesh(dir.file(unit)), 128), expected_faces) << ext;
+    }
+}
+
+TEST(Cli, EveryTokenFormatDecodesTheSame) {
+    TempDir dir;
+    const TokenFile ref = [&] {
+        EXPECT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o t.json --bins 64").code, 0);
+        return read_token_file(dir.file("t.json"));
+    }();
+    // -o extension picks the format; --format overrides; stdout without -o is JSON.
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o t.npy --bins 64").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o t.tokens --format txt --bins 64").code, 0);
+    const CliRun to_stdout = pmtok_run(dir, "encode " + quote(kBunny) + " --bins 64");
+    ASSERT_EQ(to_stdout.code, 0);
+    EXPECT_EQ(parse_token_file(to_stdout.out, "stdout").tokens, ref.tokens);
+    EXPECT_EQ(detect_token_format(slurp(dir.file("t.npy"))), TokenFormat::npy);
+    EXPECT_EQ(detect_token_format(slurp(dir.file("t.tokens"))), TokenFormat::txt);
+    EXPECT_EQ(read_token_file(dir.file("t.npy"), 64).tokens, ref.tokens);
+    EXPECT_EQ(read_token_file(dir.file("t.tokens"), 64).tokens, ref.tokens);
+
+    ASSERT_EQ(pmtok_run(dir, "decode t.json -o a.obj --grid").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "decode t.npy --bins 64 -o b.obj --grid").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "decode t.tokens --bins 64 -o c.obj --grid").code, 0);
+    const auto a = grid_face_set(read_mesh(dir.file("a.obj")), 64);
+    EXPECT_EQ(grid_face_set(read_mesh(dir.file("b.obj")), 64), a);
+    EXPECT_EQ(grid_face_set(read_mesh(dir.file("c.obj")), 64), a);
+    // A txt file read with the wrong bins is out of vocabulary: an unreadable input.
+    const CliRun wrong = pmtok_run(dir, "decode t.tokens --bins 32 -o d.obj");
+    EXPECT_EQ(wrong.code, 2);
+    EXPECT_NE(wrong.err.find("t.tokens"), std::string::npos) << wrong.err;
+    // --bins contradicting a JSON file's vocabulary is a usage error.
+    EXPECT_EQ(pmtok_run(dir, "decode t.json --bins 32 -o d.obj").code, 1);
+}
+
+TEST(Cli, DecodeLevels) {
+    TempDir dir;
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o t.json").code, 0);
+    const TokenFile tf = read_token_file(dir.file("t.json"));
+    ASSERT_EQ(pmtok_run(dir, "decode t.json --splits 0 -o m0.obj --grid").code, 0);
+    EXPECT_EQ(read_mesh(dir.file("m0.obj")).faces.size(), tf.stats.base_faces);
+    ASSERT_EQ(pmtok_run(dir, "decode t.json --splits 10 -o m10.off").code, 0);
+    const size_t f10 = read_mesh(dir.file("m10.off")).faces.size();
+    EXPECT_GT(f10, tf.stats.base_faces);
+    EXPECT_LE(f10, tf.stats.base_faces + 20);
+    ASSERT_EQ(pmtok_run(dir, "decode t.json --faces 1000 -o f.obj").code, 0);
+    const size_t f = read_mesh(dir.file("f.obj")).faces.size();
+    EXPECT_LE(f, 1000u);
+    EXPECT_GE(f, 999u);  // each vsplit adds at most two faces
+}
+
+TEST(Cli, ExitCodesForBadInputs) {
+    TempDir dir;
+    write_obj(dir.file("nm.obj"), non_manifold());
+
+    CliRun r = pmtok_run(dir, "encode missing.obj -o t.json");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err.rfind("pmtok: missing.obj", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("t.json")));
+
+    r = pmtok_run(dir, "encode nm.obj -o t.json");
+    EXPECT_EQ(r.code, 3);
+    EXPECT_EQ(r.err.rfind("pmtok: nm.obj", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("non_manifold_edge"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("t.json")));
+
+    r = pmtok_run(dir, "encode " + quote(kBunny) + " --max-tokens 20");
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("--max-tokens"), std::string::npos) << r.err;
+
+    r = pmtok_run(dir, "encode " + quote(kBunny) + " -o no/such/dir/t.json");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("no/such/dir/t.json"), std::string::npos) << r.err;
+
+    r = pmtok_run(dir, "lod nm.obj -o out");
+    EXPECT_EQ(r.code, 3);
+    r = pmtok_run(dir, "lod missing.obj -o out");
+    EXPECT_EQ(r.code, 2);
+
+    // Corrupted token files: each is an unreadable input naming the file.
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o good.npy").code, 0);
+    const std::string npy = slurp(dir.file("good.npy"));
+    spit(dir.file("truncated.npy"), npy.substr(0, npy.size() - 7));
+    spit(dir.file("garbage.txt"), "1 5 6 seven 2\n");
+    std::string flipped = npy;
+    flipped[flipped.size() - 4] = char(0xff);  // a coordinate token becomes ~65000: out of vocabulary
+    flipped[flipped.size() - 3] = char(0xfd);
+    spit(dir.file("flipped.npy"), flipped);
+    spit(dir.file("noeos.txt"), "1 5 6 7 8 9 10 11 12 13\n");
+    for (const char* bad : {"truncated.npy", "garbage.txt", "flipped.npy", "noeos.txt", "missing.json"}) {
+        r = pmtok_run(dir, std::string("decode ") + bad + " -o out.obj");
+        EXPECT_EQ(r.code, 2) << bad << "\n" << r.err;
+        EXPECT_EQ(r.err.rfind(std::string("pmtok: ") + bad, 0), 0u) << r.err;
+        EXPECT_FALSE(fs::exists(dir.file("out.obj"))) << bad;
+    }
+    r = pmtok_run(dir, "decode flipped.npy -o out.obj");
+    EXPECT_NE(r.err.find("token"), std::string::npos) << "the message gives the token position: " << r.err;
+}
+
+TEST(Cli, RoundtripSummaryAndReport) {
+    TempDir dir;
+    fs::create_directories(dir.file("in/sub"));
+    fs::copy_file(kBunny, dir.file("in/b_bunny.obj"));
+    write_obj(dir.file("in/sub/c_sphere.OBJ"), gen::icosphere(2));  // extensions match in any case
+    write_obj(dir.file("in/a_nm.obj"), non_manifold());
+    spit(dir.file("in/notes.txt"), "not a mesh");  // ignored by directory expansion
+
+    CliRun r = pmtok_run(dir, "roundtrip in --json --jobs 2 --report report.jsonl");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json s = parse_json(r.out);
+    EXPECT_EQ(s["meshes"], 3);
+    EXPECT_EQ(s["exact"], 2);
+    EXPECT_EQ(s["rejected"], json({{"non_manifold_edge", 1}}));
+    EXPECT_EQ(s["mismatch"], 0);
+    EXPECT_EQ(s["error"], 0);
+    const double faces = s["faces"].get<double>(), tokens = s["tokens"].get<double>();
+    EXPECT_EQ(s["faces"], 3674 + 320);
+    EXPECT_NEAR(s["compression"].get<double>(), tokens / (9 * faces), 1e-6);
+    EXPECT_LT(s["compression"].get<double>(), 1.0);
+
+    // One line per mesh, in sorted input order, each with the required keys.
+    std::istringstream lines(slurp(dir.file("report.jsonl")));
+    std::vector<json> rows;
+    for (std::string line; std::getline(lines, line);) rows.push_back(parse_json(line));
+    ASSERT_EQ(rows.size(), 3u);
+    for (const json& row : rows)
+        for (const char* key : {"path", "status", "reason", "faces", "base_faces", "vsplits", "tokens", "seconds"})
+            EXPECT_TRUE(row.contains(key)) << key << " in " << row.dump();
+    EXPECT_EQ(rows[0]["path"], "in/a_nm.obj");
+    EXPECT_EQ(rows[0]["status"], "rejected");
+    EXPECT_EQ(rows[0]["reason"], "non_manifold_edge");
+    EXPECT_EQ(rows[1]["path"], "in/b_bunny.obj");
+    EXPECT_EQ(rows[1]["status"], "exact");
+    EXPECT_EQ(rows[1]["faces"], 3674);
+    EXPECT_EQ(rows[2]["path"], "in/sub/c_sphere.OBJ");
+    EXPECT_EQ(rows[2]["status"], "exact");
+    EXPECT_EQ(rows[2]["faces"], 320);
+
+    // The same through an @list, with one -j; the plain summary goes to stdout.
+    spit(dir.file("list.txt"), "# meshes\nin/b_bunny.obj\n\n  in/sub/c_sphere.OBJ  \n");
+    r = pmtok_run(dir, "roundtrip @list.txt -j 1");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex("meshes +2\n"))) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex("exact +2\n"))) << r.out;
+
+    // A missing input is an error (exit 2); the others are still checked.
+    r = pmtok_run(dir, "roundtrip in/b_bunny.obj missing.obj --json");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("pmtok: missing.obj"), std::string::npos) << r.err;
+    const json e = parse_json(r.out);
+    EXPECT_EQ(e["exact"], 1);
+    EXPECT_EQ(e["error"], 1);
+
+    // Truncated sequences verify against the truncated level.
+    r = pmtok_run(dir, "roundtrip in/b_bunny.obj --max-tokens 5000 --json");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(parse_json(r.out)["exact"], 1);
+    EXPECT_LE(parse_json(r.out)["tokens"].get<int>(), 5000);
+}
+
+TEST(Cli, InfoReportsEveryFile) {
+    TempDir dir;
+    write_obj(dir.file("nm.obj"), non_manifold());
+    CliRun r = pmtok_run(dir, "info " + quote(kBunny) + " nm.obj missing.obj --json");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("pmtok: missing.obj"), std::string::npos) << r.err;
+    const json j = parse_json(r.out);
+    ASSERT_EQ(j["meshes"].size(), 3u);
+    const json& bunny = j["meshes"][0];
+    EXPECT_EQ(bunny["status"], "accepted");
+    EXPECT_EQ(bunny["format"], "obj");
+    EXPECT_EQ(bunny["read"]["faces"], 3674);
+    EXPECT_EQ(bunny["cleaned"]["faces"], 3674);
+    EXPECT_EQ(bunny["components"], 1);
+    EXPECT_EQ(bunny["boundary_loops"], 0);
+    EXPECT_EQ(bunny["euler_characteristic"], 2);
+    for (const char* key : {"vertices_merged", "degenerate_faces", "duplicate_faces", "opposite_faces",
+                            "unreferenced_vertices", "faces_flipped", "boundary_edges"})
+        EXPECT_TRUE(bunny["clean_report"].contains(key)) << key;
+    EXPECT_EQ(j["meshes"][1]["status"], "rejected");
+    EXPECT_EQ(j["meshes"][1]["rejection"], "non_manifold_edge");
+    EXPECT_FALSE(j["meshes"][1]["detail"].get<std::string>().empty());
+    EXPECT_EQ(j["meshes"][2]["status"], "error");
+
+    r = pmtok_run(dir, "info " + quote(kBunny) + " nm.obj");
+    EXPECT_EQ(r.code, 0) << r.err;  // a rejection is a result
+    EXPECT_NE(r.out.find("accepted"), std::string::npos);
+    EXPECT_NE(r.out.find("nm.obj: rejected: non_manifold_edge"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex("euler characteristic +2\n"))) << r.out;
+}
+
+TEST(Cli, LodWritesIncreasingLevels) {
+    TempDir dir;
+    CliRun r = pmtok_run(dir, "lod " + quote(kBunny) + " -o out/levels --levels 4");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.out.empty() && r.err.empty());
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir.file("out/levels"))) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    ASSERT_EQ(names.size(), 4u);
+    const std::regex pattern("bunny-lod(\\d\\d)-(\\d+)f\\.obj");
+    size_t previous = 0;
+    for (size_t i = 0; i < names.size(); ++i) {
+        std::smatch m;
+        ASSERT_TRUE(std::regex_match(names[i], m, pattern)) << names[i];
+        EXPECT_EQ(std::stoul(m[1]), i);
+        const size_t faces = std::stoul(m[2]);
+        EXPECT_EQ(read_mesh(dir.file("out/levels/" + names[i])).faces.size(), faces) << names[i];
+        if (i) {
+            EXPECT_GT(faces, previous);
+        }
+        previous = faces;
+    }
+    EXPECT_EQ(previous, 3674u);  // the last level is M
+
+    r = pmtok_run(dir, "lod " + quote(kBunny) + " -o budgets --faces 50,500,2000 --format ply");
+    ASSERT_EQ(r.code, 0) << r.err;
+    names.clear();
+    for (const auto& e : fs::directory_iterator(dir.file("budgets"))) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    ASSERT_EQ(names.size(), 3u);
+    const size_t budgets[] = {50, 500, 2000};
+    for (size_t i = 0; i < 3; ++i) {
+        const size_t faces = read_mesh(dir.file("budgets/" + names[i])).faces.size();
+        EXPECT_LE(faces, budgets[i]) << names[i];
+        EXPECT_GE(faces + 1, budgets[i]) << names[i];
+        EXPECT_NE(names[i].find(std::to_string(faces) + "f.ply"), std::string::npos) << names[i];
+    }
+}
+
+TEST(Cli, StatsJson) {
+    TempDir dir;
+    write_obj(dir.file("nm.obj"), non_manifold());
+    const CliRun r = pmtok_run(dir, "stats " + quote(kBunny) + " nm.obj --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json j = parse_json(r.out);
+    EXPECT_EQ(j["meshes"], 2);
+    EXPECT_EQ(j["accepted"], 1);
+    EXPECT_EQ(j["faces"], 3674);
+    EXPECT_EQ(j["rejected"]["non_manifold_edge"], 1);
+    for (const char* key : {"read", "prepare", "simplify", "serialize"}) {
+        ASSERT_TRUE(j["timing"].contains(key)) << key;
+        EXPECT_GE(j["timing"][key].get<double>(), 0.0);
+    }
+    EXPECT_EQ(j["meshxl"], 1.0);
+    EXPECT_NEAR(j["pmtok"].get<double>(), j["tokens"].get<double>() / (9.0 * 3674), 1e-6);
+    EXPECT_GT(j["pmtok_without_halfedge"].get<double>(), j["pmtok"].get<double>());
+    for (const char* key : {"mean_faces", "mean_base_faces", "base_share", "boundary_share"})
+        EXPECT_TRUE(j.contains(key)) << key;
+
+    const CliRun table = pmtok_run(dir, "stats " + quote(kBunny));
+    EXPECT_EQ(table.code, 0);
+    EXPECT_NE(table.out.find("MeshXL"), std::string::npos);
+    EXPECT_NE(table.out.find("pmtok without half-edge"), std::string::npos);
+}

@@ -1,0 +1,101 @@
+// pmtok dataset: training shards from a set of meshes (docs/dataset.md); a thin front over
+// pmtok::build_dataset.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "pmtok/dataset.hpp"
+#include "pmtok/error.hpp"
+
+namespace pmtok::cli {
+namespace {
+
+struct DatasetCommand {
+    std::vector<std::string> inputs;
+    std::string out;
+    std::string slice;
+    std::string engine = "fast";
+    bool json = false;
+    DatasetOptions options;
+};
+
+void parse_slice(const std::string& text, DatasetOptions& o) {
+    unsigned k = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%u/%u%c", &k, &n, &tail) != 2 || n == 0 || k >= n)
+        throw Failure(kExitUsage, "--shard wants K/N with 0 <= K < N, got '" + text + "'");
+    o.slice = k, o.slices = n;
+}
+
+int run_dataset(DatasetCommand& c) {
+    if (!c.slice.empty()) parse_slice(c.slice, c.options);
+    c.options.engine = engine_from_string(c.engine);
+    std::vector<std::string> paths;
+    for (const Input& in : expand_inputs(c.inputs)) paths.push_back(in.path);  // unreadable ones become error lines
+    Progress progress(((paths.size() + c.options.slices - 1 - c.options.slice) / c.options.slices) * c.options.variants);
+    size_t rejected = 0;
+    const DatasetSummary s = build_dataset(paths, c.out, c.options, [&](const DatasetProgress& p) {
+        progress.tick(p.rejected > rejected);
+        rejected = p.rejected;
+    });
+    progress.finish();
+    auto get = [](const std::map<std::string, size_t>& m, const char* k) {
+        const auto it = m.find(k);
+        return it == m.end() ? size_t(0) : it->second;
+    };
+    if (c.json) {
+        Json j;
+        j["out"] = c.out;
+        j["units"] = s.units;
+        j["status"] = s.status;
+        j["reasons"] = s.reasons;
+        j["shards"] = s.shards;
+        j["shards_reused"] = s.shards_reused;
+        j["sequences"] = s.sequences;
+        j["tokens"] = s.tokens;
+        j["interrupted"] = s.interrupted;
+        j["seconds"] = rounded(s.seconds, 3);
+        print_json(j);
+    } else {
+        std::printf("%zu units: %zu ok, %zu rejected, %zu skipped, %zu errors; %zu shards (%zu reused), %zu tokens -> %s\n",
+                    s.units, get(s.status, "ok"), get(s.status, "rejected"), get(s.status, "skipped"),
+                    get(s.status, "error"), s.shards, s.shards_reused, s.tokens, c.out.c_str());
+        for (const auto& [reason, n] : s.reasons) std::printf("  %-22s %zu\n", reason.c_str(), n);
+    }
+    return get(s.status, "error") ? kExitInput : kExitOk;
+}
+
+}  // namespace
+
+Command add_dataset(CLI::App& parent) {
+    auto c = std::make_shared<DatasetCommand>();
+    DatasetOptions& o = c->options;
+    CLI::App* app = parent.add_subcommand("dataset", "Tokenize many meshes into NumPy shards with a manifest; resumable");
+    app->add_option("paths", c->inputs, "Mesh files, directories (searched recursively) or @list files")->required();
+    app->add_option("-o,--out", c->out, "Output directory (created if missing; a rerun resumes)")->required();
+    add_jobs_option(*app, o.jobs);
+    add_bins_option(*app, o.bins);
+    add_engine_option(*app, c->engine);
+    add_max_tokens_option(*app, o.max_tokens);
+    app->add_option("--max-faces", o.max_faces, "Skip inputs with more faces (0: no limit)")->capture_default_str();
+    app->add_option("--shard-size", o.shard_size, "Meshes (input x variant) per shard")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app->add_option("--shard", c->slice, "Process only slice K of N (K from 0): inputs i with i % N == K");
+    app->add_option("--augment", o.variants, "Variants per input; variant 0 is the original")
+        ->check(CLI::Range(1u, 1000u))
+        ->capture_default_str();
+    app->add_option("--seed", o.seed, "Augmentation seed")->capture_default_str();
+    app->add_flag("--repair", o.repair, "Remove the fewest faces needed to make non-manifold meshes usable");
+    app->add_option("--repair-max", o.repair_max, "Largest share of faces a repair may remove")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    app->add_flag("--verify", o.verify, "Decode every sequence and check it before writing");
+    app->add_flag("--json", c->json, "Print the summary as one JSON object");
+    app->add_option("--stop-after-shards", o.stop_after_shards, "Testing: stop as if killed after N new shards")
+        ->group("");  // hidden
+    return {app, [c] { return run_dataset(*c); }};
+}
+
+}  // namespace pmtok::cli

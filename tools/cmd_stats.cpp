@@ -1,0 +1,146 @@
+// pmtok stats: the compression table over a set of meshes.
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "common.hpp"
+#include "pmtok/error.hpp"
+
+namespace pmtok::cli {
+namespace {
+
+struct StatsOptions {
+    std::vector<std::string> inputs;
+    bool json = false;
+    unsigned jobs = 1;
+    uint32_t bins = 128;
+    std::string engine = "fast";
+    size_t max_tokens = 0;
+};
+
+int run_stats(const StatsOptions& o) {
+    const EncodeOptions eo = encode_options(o.bins, o.engine, o.max_tokens);
+    const std::vector<Input> inputs = expand_inputs(o.inputs);
+
+    size_t accepted = 0, errors = 0, rejected_total = 0;
+    size_t faces = 0, base_faces = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0;
+    double ratio_sum = 0;
+    std::map<std::string, size_t> rejected;
+    StageTimes times;
+    Progress progress(inputs.size());
+    parallel_map<MeshOutcome>(
+        inputs.size(), o.jobs,
+        [&](size_t i) {
+            MeshOutcome m;
+            if (!inputs[i].error.empty()) {
+                m.path = inputs[i].path;
+                m.status = MeshOutcome::Status::error;
+                m.reason = inputs[i].error;
+            } else {
+                m = encode_outcome(inputs[i].path, eo, false);
+            }
+            progress.tick(m.status == MeshOutcome::Status::rejected);
+            return m;
+        },
+        [&](size_t, const MeshOutcome& m) {
+            times.read += m.times.read;
+            times.prepare += m.times.prepare;
+            times.simplify += m.times.simplify;
+            times.serialize += m.times.serialize;
+            if (m.status == MeshOutcome::Status::accepted) {
+                const SequenceStats& s = m.stats;
+                ++accepted;
+                faces += s.faces;
+                base_faces += s.base_faces;
+                tokens += s.tokens;
+                without_halfedge += s.without_halfedge_tokens();
+                vsplits += s.vsplits;
+                boundary += s.boundary_vsplits;
+                dropped += s.dropped_vsplits;
+                ratio_sum += s.meshxl_ratio();
+            } else if (m.status == MeshOutcome::Status::rejected) {
+                ++rejected_total;
+                ++rejected[m.reason];
+            } else {
+                ++errors;
+                progress.clear();
+                print_error(m.reason);
+            }
+        });
+    progress.finish();
+
+    auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    const double meshxl_tokens = 9.0 * double(faces);
+    const double pmtok_ratio = ratio(double(tokens), meshxl_tokens);
+    const double nohe_ratio = ratio(double(without_halfedge), meshxl_tokens);
+    const double mean_faces = ratio(double(faces), double(accepted));
+    const double mean_base = ratio(double(base_faces), double(accepted));
+    const double base_share = ratio(9.0 * double(base_faces), double(tokens));
+    const double boundary_share = ratio(double(boundary), double(vsplits));
+
+    if (o.json) {
+        Json j;
+        j["meshes"] = inputs.size();
+        j["accepted"] = accepted;
+        Json by_reason = Json::object();
+        for (const auto& [reason, n] : rejected) by_reason[reason] = n;
+        j["rejected"] = std::move(by_reason);
+        j["rejected_total"] = rejected_total;
+        j["error"] = errors;
+        j["faces"] = faces;
+        j["base_faces"] = base_faces;
+        j["tokens"] = tokens;
+        j["meshxl_tokens"] = 9 * faces;
+        j["without_halfedge_tokens"] = without_halfedge;
+        j["vsplits"] = vsplits;
+        j["boundary_vsplits"] = boundary;
+        j["dropped_vsplits"] = dropped;
+        j["meshxl"] = 1.0;
+        j["pmtok"] = rounded(pmtok_ratio);
+        j["pmtok_without_halfedge"] = rounded(nohe_ratio);
+        j["mean_pmtok_ratio"] = rounded(ratio(ratio_sum, double(accepted)));
+        j["mean_faces"] = rounded(mean_faces, 3);
+        j["mean_base_faces"] = rounded(mean_base, 3);
+        j["base_share"] = rounded(base_share);
+        j["boundary_share"] = rounded(boundary_share);
+        j["timing"] = to_json(times);
+        print_json(j);
+    } else {
+        std::printf("meshes %zu, accepted %zu, rejected %zu, error %zu\n", inputs.size(), accepted, rejected_total,
+                    errors);
+        for (const auto& [reason, n] : rejected) std::printf("  rejected %-20s %zu\n", reason.c_str(), n);
+        std::printf("\n%-32s %12s\n", "tokens relative to MeshXL", "ratio");
+        std::printf("%-32s %12.4f\n", "MeshXL (9 per face)", 1.0);
+        std::printf("%-32s %12.4f\n", "pmtok", pmtok_ratio);
+        std::printf("%-32s %12.4f\n", "pmtok without half-edge", nohe_ratio);
+        std::printf("\n%-32s %12.1f\n", "mean M faces", mean_faces);
+        std::printf("%-32s %12.1f\n", "mean M0 faces", mean_base);
+        std::printf("%-32s %11.2f%%\n", "M0 share of tokens", 100 * base_share);
+        std::printf("%-32s %11.2f%%\n", "boundary vsplit share", 100 * boundary_share);
+        std::printf("\n%-32s %12.3f\n", "time read (s)", times.read);
+        std::printf("%-32s %12.3f\n", "time prepare (s)", times.prepare);
+        std::printf("%-32s %12.3f\n", "time simplify (s)", times.simplify);
+        std::printf("%-32s %12.3f\n", "time serialize (s)", times.serialize);
+        std::fflush(stdout);
+    }
+    return errors ? kExitInput : kExitOk;
+}
+
+}  // namespace
+
+Command add_stats(CLI::App& parent) {
+    auto o = std::make_shared<StatsOptions>();
+    CLI::App* app = parent.add_subcommand(
+        "stats", "Compression table over meshes: tokens relative to MeshXL, M0 and boundary shares");
+    app->add_option("paths", o->inputs, "Mesh files, directories (searched recursively) or @list files")
+        ->required();
+    app->add_flag("--json", o->json, "Print one JSON object");
+    add_jobs_option(*app, o->jobs);
+    add_bins_option(*app, o->bins);
+    add_engine_option(*app, o->engine);
+    add_max_tokens_option(*app, o->max_tokens);
+    return {app, [o] { return run_stats(*o); }};
+}
+
+}  // namespace pmtok::cli

@@ -1,0 +1,197 @@
+// Shared pieces of the pmtok command-line tool: exit codes, error messages, input expansion, a
+// parallel loop over inputs, the progress line, common options and JSON helpers.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pmtok/pipeline.hpp"
+#include "pmtok/prepare.hpp"
+#include "pmtok/progressive.hpp"
+#include "pmtok/tokens.hpp"
+
+namespace pmtok::cli {
+
+using Json = nlohmann::ordered_json;
+
+// Exit codes of every subcommand.
+enum ExitCode : int {
+    kExitOk = 0,
+    kExitUsage = 1,     // command-line parse errors, bad option values
+    kExitInput = 2,     // an input cannot be read or an output cannot be written
+    kExitRejected = 3,  // the single input mesh was rejected
+    kExitMismatch = 4,  // verification failed
+};
+
+// Ends a command with an exit code; `what()` is the message without the "pmtok: " prefix.
+class Failure : public std::runtime_error {
+public:
+    Failure(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
+    int code() const { return code_; }
+
+private:
+    int code_;
+};
+
+// Prints "pmtok: <message>" on stderr.
+void print_error(const std::string& message);
+// `message` if it already starts with `path`, else "path: message".
+std::string with_path(const std::string& path, const std::string& message);
+
+// A subcommand: its CLI11 app and what runs when it was chosen.
+struct Command {
+    CLI::App* app = nullptr;
+    std::function<int()> run;
+};
+Command add_info(CLI::App& parent);
+Command add_encode(CLI::App& parent);
+Command add_decode(CLI::App& parent);
+Command add_roundtrip(CLI::App& parent);
+Command add_stats(CLI::App& parent);
+Command add_lod(CLI::App& parent);
+Command add_dataset(CLI::App& parent);  // tools/cmd_dataset.cpp
+
+// ---- options shared by several subcommands -----------------------------------------------------
+CLI::Option* add_bins_option(CLI::App& app, uint32_t& bins);
+CLI::Option* add_engine_option(CLI::App& app, std::string& engine);
+CLI::Option* add_jobs_option(CLI::App& app, unsigned& jobs);
+CLI::Option* add_max_tokens_option(CLI::App& app, size_t& max_tokens);
+unsigned default_jobs();
+
+// ---- inputs --------------------------------------------------------------------------------------
+// One input of a multi-mesh command. `error` is set when the argument itself is broken (an unreadable
+// @list file or directory); a missing mesh file is left to the reader, which names the problem.
+struct Input {
+    std::string path;
+    std::string error;
+};
+
+// True when the path ends in a mesh extension pmtok reads (.obj .ply .off .stl .gltf .glb, any case).
+bool is_mesh_path(const std::string& path);
+
+// Expands arguments in order: a directory becomes its mesh files (recursively, sorted by path), "@FILE"
+// the paths listed in FILE (one per line; blank lines and lines starting with '#' are skipped; each
+// expanded like an argument), anything else is taken as a mesh path.
+std::vector<Input> expand_inputs(const std::vector<std::string>& args);
+
+// A mesh path for single-mesh commands: rejects a directory with exit code 2.
+void check_single_mesh_path(const std::string& path);
+
+// ---- the progress line ---------------------------------------------------------------------------
+// "\r[ 120/300] 40.1 meshes/s ETA 4s rejected 12" on stderr, only when stderr is a terminal and there
+// is more than one input; redrawn at most ten times a second, erased by finish().
+class Progress {
+public:
+    explicit Progress(size_t total);
+    ~Progress();
+    void tick(bool rejected);
+    // Erases the line so other output can be printed; the next tick draws it again.
+    void clear();
+    void finish();
+
+private:
+    void draw(bool force);
+    std::mutex mutex_;
+    size_t total_, done_ = 0, rejected_ = 0;
+    bool enabled_, finished_ = false;
+    std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+// ---- parallel loop -------------------------------------------------------------------------------
+// Runs work(i) for i in [0, n) on `jobs` threads and hands each result to in_order(i, result) in
+// increasing i (as soon as every earlier result has been handed over), from whichever thread finished
+// it, one call at a time. Returns the results in input order. An exception thrown by work or in_order
+// stops the loop and is rethrown after every thread has joined.
+template <class R>
+std::vector<R> parallel_map(size_t n, unsigned jobs, const std::function<R(size_t)>& work,
+                            const std::function<void(size_t, const R&)>& in_order = {}) {
+    std::vector<R> results(n);
+    std::vector<char> ready(n, 0);
+    std::atomic<size_t> next{0};
+    std::atomic<bool> stop{false};
+    std::mutex mutex;
+    size_t delivered = 0;
+    std::exception_ptr failure;
+    auto worker = [&] {
+        for (;;) {
+            if (stop) return;
+            const size_t i = next++;
+            if (i >= n) return;
+            try {
+                R r = work(i);
+                std::lock_guard<std::mutex> lock(mutex);
+                results[i] = std::move(r);
+                ready[i] = 1;
+                while (delivered < n && ready[delivered]) {
+                    if (in_order) in_order(delivered, results[delivered]);
+                    ++delivered;
+                }
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (!failure) failure = std::current_exception();
+                stop = true;
+                return;
+            }
+        }
+    };
+    const size_t threads = std::min<size_t>(std::max(1u, jobs), n);
+    if (threads <= 1) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        pool.reserve(threads);
+        for (size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+        for (std::thread& t : pool) t.join();
+    }
+    if (failure) std::rethrow_exception(failure);
+    return results;
+}
+
+// ---- encoding one mesh of many -------------------------------------------------------------------
+// The outcome of encoding one input, without the heavy data.
+struct MeshOutcome {
+    enum class Status { exact, accepted, rejected, mismatch, error };
+    std::string path;
+    Status status = Status::error;
+    std::string reason;  // rejection reason (to_string(Rejection) or "too_long"), or the problem
+    std::string detail;
+    size_t faces_in = 0;  // faces as read
+    SequenceStats stats;  // when accepted
+    StageTimes times;
+    double seconds = 0;
+};
+const char* to_string(MeshOutcome::Status status);
+
+// encode_file with errors and rejections turned into outcomes; with verify, also the round trip.
+MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options, bool verify);
+
+// ---- mesh output ---------------------------------------------------------------------------------
+// Grid coordinates as doubles (for --grid).
+Mesh grid_mesh(const QuantizedMesh& q);
+// Throws Failure(kExitUsage) unless the extension names a format write_mesh writes.
+void check_mesh_output(const std::string& path);
+// Writes the mesh dequantized to [-1, 1] (or on the grid); Failure(kExitInput) when it cannot.
+void write_output_mesh(const std::string& path, const QuantizedMesh& q, bool grid);
+
+// ---- JSON ----------------------------------------------------------------------------------------
+void print_json(const Json& j);  // pretty-printed on stdout, newline at the end
+Json to_json(const CleanReport& r);
+Json to_json(const SequenceStats& s);
+Json to_json(const StageTimes& t);
+// A double rounded to `digits` decimals, for stable output.
+double rounded(double x, int digits = 6);
+
+EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens);
+
+}  // namespace pmtok::cli
