@@ -62,6 +62,9 @@ TEST(Vocabulary, ReferenceLayoutAndJson) {
     EXPECT_EQ(Vocabulary::from_json(m.to_json()), m);
     EXPECT_THROW(Vocabulary::from_json("{\"bins\": 128}"), Error);
     EXPECT_THROW(Vocabulary::from_json("not json"), Error);
+    std::string wide = v.to_json();  // bins 2^32 + 128 must not wrap around to 128
+    wide.replace(wide.find("\"bins\":128"), 11, "\"bins\":4294967424");
+    EXPECT_THROW(Vocabulary::from_json(wide), Error);
     Vocabulary clash = v;
     clash.nil = 7;  // inside the coordinate range
     EXPECT_THROW(clash.validate(), Error);
@@ -132,7 +135,9 @@ TEST(Serialize, CanonicalBaseOrder) {
     for (size_t f = 0; f < c.faces.size(); ++f) {
         EXPECT_LT(c.faces[f][0], c.faces[f][1]);
         EXPECT_LT(c.faces[f][0], c.faces[f][2]);
-        if (f) EXPECT_LT(c.faces[f - 1], c.faces[f]);
+        if (f) {
+            EXPECT_LT(c.faces[f - 1], c.faces[f]);
+        }
     }
     // A sequence whose M0 is in another order is rejected when canonical order is enforced.
     std::vector<Token> tokens = serialize(pm, Vocabulary{});

@@ -11,6 +11,7 @@ namespace pmtok::cli {
 namespace {
 
 struct EncodeCliOptions {
+    RepairOptions repair;
     std::string input;
     std::string output = "-";
     uint32_t bins = 128;
@@ -27,7 +28,7 @@ int run_encode(const EncodeCliOptions& o) {
     check_single_mesh_path(o.input);
     EncodeResult r;
     try {
-        r = encode_file(o.input, encode_options(o.bins, o.engine, o.max_tokens));
+        r = encode_file(o.input, with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair));
     } catch (const Error& e) {
         if (e.kind() == ErrorKind::too_long)
             throw Failure(kExitRejected, with_path(o.input, std::string("rejected: --max-tokens ") +
@@ -63,6 +64,7 @@ Command add_encode(CLI::App& parent) {
     add_bins_option(*app, o->bins);
     add_engine_option(*app, o->engine);
     add_max_tokens_option(*app, o->max_tokens);
+    add_repair_options(*app, o->repair);
     app->add_option("--format", o->format,
                     "Token file format (default: from the output extension .json/.txt/.npy, else json)")
         ->check(CLI::IsMember({"json", "txt", "npy"}));

@@ -17,6 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RoundtripOptions {
+    RepairOptions repair;
     std::vector<std::string> inputs;
     unsigned jobs = 1;
     std::string report;
@@ -44,7 +45,7 @@ Json report_line(const MeshOutcome& m) {
 }
 
 int run_roundtrip(const RoundtripOptions& o) {
-    const EncodeOptions eo = encode_options(o.bins, o.engine, o.max_tokens);
+    const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair);
     const std::vector<Input> inputs = expand_inputs(o.inputs);
 
     // The report is written line by line under a temporary name and renamed when complete.
@@ -170,6 +171,7 @@ Command add_roundtrip(CLI::App& parent) {
     add_engine_option(*app, o->engine);
     add_bins_option(*app, o->bins);
     add_max_tokens_option(*app, o->max_tokens);
+    add_repair_options(*app, o->repair);
     return {app, [o] { return run_roundtrip(*o); }};
 }
 

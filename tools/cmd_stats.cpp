@@ -11,6 +11,7 @@ namespace pmtok::cli {
 namespace {
 
 struct StatsOptions {
+    RepairOptions repair;
     std::vector<std::string> inputs;
     bool json = false;
     unsigned jobs = 1;
@@ -20,7 +21,7 @@ struct StatsOptions {
 };
 
 int run_stats(const StatsOptions& o) {
-    const EncodeOptions eo = encode_options(o.bins, o.engine, o.max_tokens);
+    const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair);
     const std::vector<Input> inputs = expand_inputs(o.inputs);
 
     size_t accepted = 0, errors = 0, rejected_total = 0;
@@ -140,6 +141,7 @@ Command add_stats(CLI::App& parent) {
     add_bins_option(*app, o->bins);
     add_engine_option(*app, o->engine);
     add_max_tokens_option(*app, o->max_tokens);
+    add_repair_options(*app, o->repair);
     return {app, [o] { return run_stats(*o); }};
 }
 

@@ -58,6 +58,14 @@ CLI::Option* add_max_tokens_option(CLI::App& app, size_t& max_tokens) {
 
 unsigned default_jobs() { return std::max(1u, std::thread::hardware_concurrency()); }
 
+void add_repair_options(CLI::App& app, RepairOptions& repair) {
+    app.add_flag("--repair", repair.enabled,
+                 "Remove the fewest faces needed to make a non-manifold mesh usable (never duplicates vertices)");
+    app.add_option("--repair-max", repair.max, "Largest share of faces a repair may remove")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+}
+
 EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens) {
     EncodeOptions o;
     o.bins = bins;

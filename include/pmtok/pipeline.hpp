@@ -16,6 +16,8 @@ struct EncodeOptions {
     uint32_t bins = 128;
     Engine engine = Engine::fast;
     size_t max_tokens = 0;  // 0: no limit
+    bool repair = false;    // see PrepareOptions::repair
+    double repair_max = 0.05;
 };
 
 // Seconds spent in each stage.

@@ -28,7 +28,10 @@ void encode_prepared(EncodeResult& r, const EncodeOptions& options) {
 EncodeResult encode_mesh(const Mesh& mesh, const EncodeOptions& options) {
     EncodeResult r;
     const auto t = Clock::now();
-    r.prepared = prepare(mesh, {options.bins});
+    PrepareOptions po(options.bins);
+    po.repair = options.repair;
+    po.repair_max = options.repair_max;
+    r.prepared = prepare(mesh, po);
     r.times.prepare = seconds_since(t);
     encode_prepared(r, options);
     return r;

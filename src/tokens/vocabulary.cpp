@@ -1,6 +1,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <limits>
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
@@ -64,10 +65,11 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
     auto field = [&](const char* name, auto& out) {
         if (!j.is_object() || !j.contains(name) || !j[name].is_number_unsigned())
             throw Error(ErrorKind::parse, std::string("vocabulary: missing or invalid '") + name + "'");
+        using T = std::decay_t<decltype(out)>;
         const uint64_t x = j[name].get<uint64_t>();
-        if (x > 65535 && std::is_same_v<std::decay_t<decltype(out)>, Token>)
-            throw Error(ErrorKind::parse, std::string("vocabulary: '") + name + "' exceeds 16 bits");
-        out = static_cast<std::decay_t<decltype(out)>>(x);
+        if (x > std::numeric_limits<T>::max())
+            throw Error(ErrorKind::parse, std::string("vocabulary: '") + name + "' is out of range");
+        out = static_cast<T>(x);
     };
     field("bins", v.bins);
     field("pad", v.pad), field("bos", v.bos), field("eos", v.eos), field("sep", v.sep), field("nil", v.nil);
