@@ -5,8 +5,8 @@
 namespace pmtok {
 
 ReplayMesh::ReplayMesh(const QuantizedMesh& base)
-    : bins_(base.bins), positions_(base.positions), index_(base.positions.size()),
-      first_corner_(base.positions.size(), kNil) {
+    : bins_(base.bins), positions_(base.positions), first_corner_(base.positions.size(), kNil),
+      index_(base.positions.size()) {
     for (uint32_t v = 0; v < positions_.size(); ++v) index_.insert(pack(positions_[v]), v);
     faces_.reserve(base.faces.size());
     next_corner_.reserve(3 * base.faces.size());

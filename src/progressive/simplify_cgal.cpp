@@ -5,6 +5,8 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 
+#include <algorithm>
+
 #include "progressive/engines.hpp"
 #include "progressive/surface_mesh.hpp"
 
@@ -75,7 +77,8 @@ ProgressiveMesh simplify_cgal(const QuantizedMesh& mesh, SimplifyReport& report)
     for (VertexIndex v : sm.vertices()) grid[v.idx()] = to_grid(sm.point(v));
     ProgressiveMesh pm;
     pm.base = extract_mesh(sm, grid, mesh.bins);
-    pm.splits.assign(collapses.rbegin(), collapses.rend());
+    std::reverse(collapses.begin(), collapses.end());  // in place: no second copy at the peak
+    pm.splits = std::move(collapses);
     return pm;
 }
 

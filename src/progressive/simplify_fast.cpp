@@ -72,7 +72,8 @@ public:
         report.collapses = collapses.size();
         ProgressiveMesh pm;
         pm.base = extract_mesh(sm_, grid_, bins_);
-        pm.splits.assign(collapses.rbegin(), collapses.rend());
+        std::reverse(collapses.begin(), collapses.end());  // in place: no second copy at the peak
+        pm.splits = std::move(collapses);
         return pm;
     }
 

@@ -1,0 +1,25 @@
+# pmtok_bench (Google Benchmark: pmtok against CGAL, OpenMesh, meshoptimizer) and
+# pmtok_bench_memory (peak memory per face of one large encode). See docs/performance.md.
+find_package(benchmark REQUIRED)
+# CONFIG: CGAL ships a FindOpenMesh module that would shadow OpenMesh's own package config.
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(meshoptimizer REQUIRED)
+
+add_library(pmtok_bench_cases STATIC cases.cpp)
+# The generators live in tests/generators.hpp, included as "tests/generators.hpp".
+target_include_directories(pmtok_bench_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(pmtok_bench_cases PUBLIC pmtok)
+target_compile_options(pmtok_bench_cases PRIVATE -Wall -Wextra)
+
+add_executable(pmtok_bench bench_pmtok.cpp peers.cpp)
+target_compile_options(pmtok_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(pmtok_bench PRIVATE
+  PMTOK_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  PMTOK_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus/dev"
+  CGAL_DISABLE_GMP=1)
+target_link_libraries(pmtok_bench PRIVATE pmtok_bench_cases pmtok benchmark::benchmark CGAL::CGAL Eigen3::Eigen
+                      OpenMeshCore OpenMeshTools meshoptimizer::meshoptimizer Threads::Threads)
+
+add_executable(pmtok_bench_memory memory.cpp)
+target_compile_options(pmtok_bench_memory PRIVATE -Wall -Wextra)
+target_link_libraries(pmtok_bench_memory PRIVATE pmtok_bench_cases pmtok)
