@@ -465,3 +465,28 @@ TEST(Cli, StatsJson) {
     EXPECT_NE(table.out.find("MeshXL"), std::string::npos);
     EXPECT_NE(table.out.find("pmtok without half-edge"), std::string::npos);
 }
+
+TEST(Cli, DatasetShardsResumeAndRepair) {
+    TempDir dir;
+    write_obj(dir.file("nm.obj"), non_manifold());  // a fin: repair keeps a consistent pair of faces
+    const std::string args = "dataset " + quote(kBunny) + " nm.obj -o out --shard-size 1 --json";
+    const CliRun crash = pmtok_run(dir, args + " --stop-after-shards 1");
+    ASSERT_EQ(crash.code, 0) << crash.err;
+    EXPECT_EQ(parse_json(crash.out)["interrupted"], true);
+    EXPECT_FALSE(fs::exists(dir.file("out/manifest.jsonl")));
+    const CliRun resumed = pmtok_run(dir, args);
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    const json j = parse_json(resumed.out);
+    EXPECT_EQ(j["shards_reused"], 1);
+    EXPECT_EQ(j["status"]["ok"], 1);
+    EXPECT_EQ(j["status"]["rejected"], 1);
+    // The shard holds exactly what `encode` writes for the bunny.
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o bunny.npy").code, 0);
+    EXPECT_EQ(read_npy_u16(dir.file("out/tokens-00000.npy")), read_npy_u16(dir.file("bunny.npy")));
+    // Another option set in the same directory is refused (a usage error), --shard is validated.
+    EXPECT_EQ(pmtok_run(dir, args + " --bins 256").code, 1);
+    EXPECT_EQ(pmtok_run(dir, "dataset nm.obj -o other --shard 2/2").code, 1);
+    const CliRun repaired = pmtok_run(dir, "dataset nm.obj -o rep --repair --repair-max 0.5 --json");
+    ASSERT_EQ(repaired.code, 0) << repaired.err;
+    EXPECT_EQ(parse_json(repaired.out)["status"]["ok"], 1);
+}
