@@ -15,6 +15,7 @@
 #include <string>
 
 #include "generators.hpp"
+#include "test_support.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
 #include "pmtok/prepare.hpp"
@@ -29,34 +30,12 @@ namespace {
 const std::string kData = PMTOK_DATA_DIR;
 const std::string kBunny = kData + "/bunny.obj";
 
-class TempDir {
-public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() /
-                ("pmtok-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
+// Each test's files live in their own directory.
+struct TempDir : pmtok::testing::TempDir {
+    TempDir() : pmtok::testing::TempDir("pmtok-cli") {}
 };
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-}
+using pmtok::testing::slurp;
+using pmtok::testing::spit;
 
 std::string quote(const std::string& s) {
     std::string q = "'";

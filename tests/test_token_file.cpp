@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "test_support.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/token_file.hpp"
 
@@ -17,34 +18,12 @@ using namespace pmtok;
 
 namespace {
 
-class TempDir {
-public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() /
-                ("pmtok-tf-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
+// Each test's files live in their own directory.
+struct TempDir : pmtok::testing::TempDir {
+    TempDir() : pmtok::testing::TempDir("pmtok-tf") {}
 };
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-}
+using pmtok::testing::slurp;
+using pmtok::testing::spit;
 
 TokenFile sample_file(size_t n = 200) {
     TokenFile f;

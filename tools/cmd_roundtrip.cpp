@@ -71,48 +71,34 @@ int run_roundtrip(const RoundtripOptions& o) {
     std::map<std::string, size_t> rejected;
     double seconds = 0;
     Progress progress(inputs.size());
-    parallel_map<MeshOutcome>(
-        inputs.size(), o.jobs,
-        [&](size_t i) {
-            MeshOutcome m;
-            if (!inputs[i].error.empty()) {
-                m.path = inputs[i].path;
-                m.status = MeshOutcome::Status::error;
-                m.reason = inputs[i].error;
-            } else {
-                m = encode_outcome(inputs[i].path, eo, true);
-            }
-            progress.tick(m.status == MeshOutcome::Status::rejected);
-            return m;
-        },
-        [&](size_t, const MeshOutcome& m) {
-            seconds += m.seconds;
-            switch (m.status) {
-                case MeshOutcome::Status::exact:
-                    ++exact;
-                    tokens += m.stats.tokens;
-                    faces += m.stats.faces;
-                    break;
-                case MeshOutcome::Status::rejected:
-                    ++rejected_total;
-                    ++rejected[m.reason];
-                    break;
-                case MeshOutcome::Status::mismatch:
-                    ++mismatch;
-                    progress.clear();
-                    print_error(m.path + ": mismatch: " + m.reason);
-                    break;
-                default:
-                    ++errors;
-                    progress.clear();
-                    print_error(m.reason);
-                    break;
-            }
-            if (report.is_open()) {
-                report << report_line(m).dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
-                report.flush();
-            }
-        });
+    encode_inputs(inputs, o.jobs, eo, true, progress, [&](const MeshOutcome& m) {
+        seconds += m.seconds;
+        switch (m.status) {
+            case MeshOutcome::Status::exact:
+                ++exact;
+                tokens += m.stats.tokens;
+                faces += m.stats.faces;
+                break;
+            case MeshOutcome::Status::rejected:
+                ++rejected_total;
+                ++rejected[m.reason];
+                break;
+            case MeshOutcome::Status::mismatch:
+                ++mismatch;
+                progress.clear();
+                print_error(m.path + ": mismatch: " + m.reason);
+                break;
+            default:
+                ++errors;
+                progress.clear();
+                print_error(m.reason);
+                break;
+        }
+        if (report.is_open()) {
+            report << report_line(m).dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
+            report.flush();
+        }
+    });
     progress.finish();
     if (report.is_open()) {
         report.close();

@@ -30,45 +30,31 @@ int run_stats(const StatsOptions& o) {
     std::map<std::string, size_t> rejected;
     StageTimes times;
     Progress progress(inputs.size());
-    parallel_map<MeshOutcome>(
-        inputs.size(), o.jobs,
-        [&](size_t i) {
-            MeshOutcome m;
-            if (!inputs[i].error.empty()) {
-                m.path = inputs[i].path;
-                m.status = MeshOutcome::Status::error;
-                m.reason = inputs[i].error;
-            } else {
-                m = encode_outcome(inputs[i].path, eo, false);
-            }
-            progress.tick(m.status == MeshOutcome::Status::rejected);
-            return m;
-        },
-        [&](size_t, const MeshOutcome& m) {
-            times.read += m.times.read;
-            times.prepare += m.times.prepare;
-            times.simplify += m.times.simplify;
-            times.serialize += m.times.serialize;
-            if (m.status == MeshOutcome::Status::accepted) {
-                const SequenceStats& s = m.stats;
-                ++accepted;
-                faces += s.faces;
-                base_faces += s.base_faces;
-                tokens += s.tokens;
-                without_halfedge += s.without_halfedge_tokens();
-                vsplits += s.vsplits;
-                boundary += s.boundary_vsplits;
-                dropped += s.dropped_vsplits;
-                ratio_sum += s.meshxl_ratio();
-            } else if (m.status == MeshOutcome::Status::rejected) {
-                ++rejected_total;
-                ++rejected[m.reason];
-            } else {
-                ++errors;
-                progress.clear();
-                print_error(m.reason);
-            }
-        });
+    encode_inputs(inputs, o.jobs, eo, false, progress, [&](const MeshOutcome& m) {
+        times.read += m.times.read;
+        times.prepare += m.times.prepare;
+        times.simplify += m.times.simplify;
+        times.serialize += m.times.serialize;
+        if (m.status == MeshOutcome::Status::accepted) {
+            const SequenceStats& s = m.stats;
+            ++accepted;
+            faces += s.faces;
+            base_faces += s.base_faces;
+            tokens += s.tokens;
+            without_halfedge += s.without_halfedge_tokens();
+            vsplits += s.vsplits;
+            boundary += s.boundary_vsplits;
+            dropped += s.dropped_vsplits;
+            ratio_sum += s.meshxl_ratio();
+        } else if (m.status == MeshOutcome::Status::rejected) {
+            ++rejected_total;
+            ++rejected[m.reason];
+        } else {
+            ++errors;
+            progress.clear();
+            print_error(m.reason);
+        }
+    });
     progress.finish();
 
     auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };

@@ -276,6 +276,25 @@ MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options
     return o;
 }
 
+void encode_inputs(const std::vector<Input>& inputs, unsigned jobs, const EncodeOptions& options, bool verify,
+                   Progress& progress, const std::function<void(const MeshOutcome&)>& in_order) {
+    parallel_map<MeshOutcome>(
+        inputs.size(), jobs,
+        [&](size_t i) {
+            MeshOutcome m;
+            if (!inputs[i].error.empty()) {
+                m.path = inputs[i].path;
+                m.status = MeshOutcome::Status::error;
+                m.reason = inputs[i].error;
+            } else {
+                m = encode_outcome(inputs[i].path, options, verify);
+            }
+            progress.tick(m.status == MeshOutcome::Status::rejected);
+            return m;
+        },
+        [&](size_t, const MeshOutcome& m) { in_order(m); });
+}
+
 // ---- mesh output ---------------------------------------------------------------------------------
 
 // Grid coordinates as doubles, for --grid.

@@ -187,6 +187,11 @@ const char* to_string(MeshOutcome::Status status);
 // encode_file with errors and rejections turned into outcomes; with verify, also the round trip.
 MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options, bool verify);
 
+// encode_outcome for every input on `jobs` threads (an input that failed to expand is an error
+// outcome), ticking `progress`; in_order receives the outcomes in input order, one at a time.
+void encode_inputs(const std::vector<Input>& inputs, unsigned jobs, const EncodeOptions& options, bool verify,
+                   Progress& progress, const std::function<void(const MeshOutcome&)>& in_order);
+
 // ---- mesh output ---------------------------------------------------------------------------------
 // Grid coordinates as doubles (for --grid).
 Mesh grid_mesh(const QuantizedMesh& q);
