@@ -391,3 +391,33 @@ TEST(Decode, WholeSequencePathAcceptsExactlyWhatTheStateMachineAccepts) {
     EXPECT_GT(accepted, 0u);
     EXPECT_GT(rejected, 0u);
 }
+
+TEST(Mask, ExactUntilTheGridIsFull) {
+    // With 2 bins there are 8 positions: walks fill planes, columns and finally the whole grid.
+    const Vocabulary v = Vocabulary::reference(2);
+    const QuantizedMesh tetra{2, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+    const std::vector<Token> base = serialize(ProgressiveMesh{tetra, {}}, v);
+    std::mt19937 rng(5);
+    size_t filled = 0;
+    for (int walk = 0; walk < 40; ++walk) {
+        std::vector<Token> prefix(base.begin(), base.end() - 1);  // without <eos>
+        Decoder d = fed(prefix, v);
+        while (d.phase() != Decoder::Phase::done) {
+            expect_mask_exact(d, prefix, true);
+            const std::vector<uint64_t> mask = d.allowed();
+            std::vector<Token> choices;
+            for (Token t = 0; t < v.size(); ++t)
+                if (bit(mask, t) && (t != eos || d.mesh().positions.size() == 8 || rng() % 8 == 0)) choices.push_back(t);
+            if (choices.empty()) choices.push_back(eos);
+            const Token t = choices[rng() % choices.size()];
+            ASSERT_TRUE(d.feed(t).ok());
+            prefix.push_back(t);
+        }
+        EXPECT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
+        if (d.mesh().positions.size() == 8) {
+            EXPECT_EQ(d.splits_applied(), 4u);
+            ++filled;
+        }
+    }
+    EXPECT_GT(filled, 0u);  // some walks reached a full grid, where only <eos> is allowed
+}

@@ -64,6 +64,8 @@ struct Decoder::State {
     ReplayMesh mesh;
     // Occupied positions by prefix, so masks cost what they output rather than bins lookups:
     std::vector<uint32_t> count_x;              // vertices per x value
+    std::vector<uint16_t> xs;                   // the distinct x values present
+    std::vector<uint16_t> full_xs;              // x values whose whole plane is taken (rare)
     std::vector<std::vector<uint16_t>> ys_of;   // per x: the distinct y values present
     FlatMap64<uint32_t> column_of;              // (x, y) -> index into zs_of
     std::vector<std::vector<uint16_t>> zs_of;   // per (x, y) column: the z values present
@@ -159,7 +161,8 @@ struct Decoder::State {
     // ---- splits ------------------------------------------------------------------------------
 
     void add_count(const GridPoint& p) {
-        ++count_x[p[0]];
+        if (count_x[p[0]]++ == 0) xs.push_back(p[0]);
+        if (uint64_t(count_x[p[0]]) == uint64_t(vocab.bins) * vocab.bins) full_xs.push_back(p[0]);
         auto [column, fresh] = column_of.insert(xy_key(p[0], p[1]), uint32_t(zs_of.size()));
         if (fresh) {
             zs_of.emplace_back();
@@ -368,8 +371,7 @@ struct Decoder::State {
             case 0:
                 allow(mask, vocab.eos);
                 if (grid_full()) return;
-                for (uint32_t q = 0; q < vocab.bins; ++q)
-                    if (count_x[q]) allow(mask, vocab.coord(uint16_t(q)));
+                for (uint16_t x : xs) allow(mask, vocab.coord(x));
                 return;
             case 3: case 4: case 5:
                 if (slot == 3 && ring_boundary) allow(mask, vocab.nil);
@@ -383,9 +385,9 @@ struct Decoder::State {
             case 2:
                 for (uint16_t z : *column(pending[0], pending[1])) allow(mask, vocab.coord(z));
                 return;
-            case 9:
-                for (uint32_t q = 0; q < vocab.bins; ++q)
-                    if (uint64_t(count_x[q]) < uint64_t(vocab.bins) * vocab.bins) allow(mask, vocab.coord(uint16_t(q)));
+            case 9:  // every x but those whose plane is full
+                allow_coords(mask);
+                for (uint16_t x : full_xs) forbid(mask, vocab.coord(x));
                 return;
             case 10:  // every y but those whose column is full
                 allow_coords(mask);
