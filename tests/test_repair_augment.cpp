@@ -146,3 +146,14 @@ TEST(Augment, PrepareAppliesItBetweenNormalizationAndQuantization) {
     ASSERT_TRUE(turned.accepted());
     EXPECT_EQ(turned.mesh.faces.size(), prepare(sphere).mesh.faces.size());
 }
+
+TEST(Augment, EncodeMeshTakesTheAugmentation) {
+    EncodeOptions o;
+    o.augmentation = random_augmentation(3, 4, 1);
+    const EncodeResult augmented = encode_mesh(gen::icosphere(2), o);
+    ASSERT_TRUE(augmented.accepted());
+    PrepareOptions p;
+    p.augmentation = o.augmentation;
+    EXPECT_EQ(augmented.prepared.mesh.positions, prepare(gen::icosphere(2), p).mesh.positions);
+    EXPECT_NE(augmented.tokens, encode_mesh(gen::icosphere(2)).tokens);
+}

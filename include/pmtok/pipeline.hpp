@@ -18,6 +18,9 @@ struct EncodeOptions {
     size_t max_tokens = 0;  // 0: no limit
     bool repair = false;    // see PrepareOptions::repair
     double repair_max = 0.05;
+    // Applied after normalization, before quantization: a data loader can tokenize augmented copies
+    // on the fly with random_augmentation(seed, key, variant).
+    Augmentation augmentation;
 };
 
 // Seconds spent in each stage.

@@ -31,6 +31,7 @@ EncodeResult encode_mesh(const Mesh& mesh, const EncodeOptions& options) {
     PrepareOptions po(options.bins);
     po.repair = options.repair;
     po.repair_max = options.repair_max;
+    po.augmentation = options.augmentation;
     r.prepared = prepare(mesh, po);
     r.times.prepare = seconds_since(t);
     encode_prepared(r, options);
