@@ -311,5 +311,22 @@ inline void append_uint(std::string& out, uint64_t v) {
     auto r = std::to_chars(buf, buf + sizeof buf, v);
     out.append(buf, size_t(r.ptr - buf));
 }
+// One text line of a writer: `prefix` then the three values separated by spaces.
+inline void append_line(std::string& out, const char* prefix, const Vec3& v) {
+    out += prefix;
+    for (int i = 0; i < 3; ++i) {
+        if (i) out += ' ';
+        append_double(out, v[i]);
+    }
+    out += '\n';
+}
+inline void append_line(std::string& out, const char* prefix, const Triangle& t, uint64_t base) {
+    out += prefix;
+    for (int i = 0; i < 3; ++i) {
+        if (i) out += ' ';
+        append_uint(out, uint64_t(t[i]) + base);
+    }
+    out += '\n';
+}
 
 }  // namespace pmtok::io

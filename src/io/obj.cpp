@@ -134,24 +134,8 @@ std::string encode_obj(const Mesh& mesh) {
     std::string out;
     out.reserve(mesh.positions.size() * 40 + mesh.faces.size() * 24 + 64);
     out += "# pmtok\n";
-    for (const Vec3& v : mesh.positions) {
-        out += "v ";
-        append_double(out, v[0]);
-        out += ' ';
-        append_double(out, v[1]);
-        out += ' ';
-        append_double(out, v[2]);
-        out += '\n';
-    }
-    for (const Triangle& t : mesh.faces) {
-        out += "f ";
-        append_uint(out, uint64_t(t[0]) + 1);
-        out += ' ';
-        append_uint(out, uint64_t(t[1]) + 1);
-        out += ' ';
-        append_uint(out, uint64_t(t[2]) + 1);
-        out += '\n';
-    }
+    for (const Vec3& v : mesh.positions) append_line(out, "v ", v);
+    for (const Triangle& t : mesh.faces) append_line(out, "f ", t, 1);  // OBJ counts from 1
     return out;
 }
 

@@ -134,23 +134,8 @@ std::string encode_off(const Mesh& mesh) {
     out += ' ';
     append_uint(out, mesh.faces.size());
     out += " 0\n";
-    for (const Vec3& v : mesh.positions) {
-        append_double(out, v[0]);
-        out += ' ';
-        append_double(out, v[1]);
-        out += ' ';
-        append_double(out, v[2]);
-        out += '\n';
-    }
-    for (const Triangle& t : mesh.faces) {
-        out += "3 ";
-        append_uint(out, t[0]);
-        out += ' ';
-        append_uint(out, t[1]);
-        out += ' ';
-        append_uint(out, t[2]);
-        out += '\n';
-    }
+    for (const Vec3& v : mesh.positions) append_line(out, "", v);
+    for (const Triangle& t : mesh.faces) append_line(out, "3 ", t, 0);
     return out;
 }
 
