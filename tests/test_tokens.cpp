@@ -219,6 +219,16 @@ TEST(Decode, FaceBudget) {
     EXPECT_EQ(decode_max_faces(tokens, Vocabulary{}, 100).faces.size(), 100u);
     EXPECT_EQ(decode_max_faces(tokens, Vocabulary{}, 1).faces.size(), pm.base.faces.size());
     EXPECT_EQ(decode_max_faces(tokens, Vocabulary{}, 100000).faces.size(), 320u);
+    // With border splits (one face each) the budget is met exactly too; the reference steps a cursor.
+    const ProgressiveMesh open = encode_generated(gen::combine(gen::grid(5), gen::open_fan(6), {3, 0, 0}));
+    const std::vector<Token> open_tokens = serialize(open, Vocabulary{});
+    for (size_t budget = open.base.faces.size(); budget <= 60; ++budget) {
+        LodCursor cursor(open);
+        while (cursor.level() < cursor.levels() &&
+               cursor.faces().size() + (open.splits[cursor.level()].is_boundary() ? 1 : 2) <= budget)
+            cursor.refine();
+        ASSERT_TRUE(same_mesh(decode_max_faces(open_tokens, Vocabulary{}, budget), cursor.mesh())) << budget;
+    }
 }
 
 TEST(Mask, ExactOnPrefixesOfRealSequences) {

@@ -113,9 +113,7 @@ int run_roundtrip(const RoundtripOptions& o) {
         Json j;
         j["meshes"] = inputs.size();
         j["exact"] = exact;
-        Json by_reason = Json::object();
-        for (const auto& [reason, n] : rejected) by_reason[reason] = n;
-        j["rejected"] = std::move(by_reason);
+        j["rejected"] = Json(rejected);  // an object even when empty
         j["rejected_total"] = rejected_total;
         j["mismatch"] = mismatch;
         j["error"] = errors;

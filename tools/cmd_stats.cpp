@@ -70,9 +70,7 @@ int run_stats(const StatsOptions& o) {
         Json j;
         j["meshes"] = inputs.size();
         j["accepted"] = accepted;
-        Json by_reason = Json::object();
-        for (const auto& [reason, n] : rejected) by_reason[reason] = n;
-        j["rejected"] = std::move(by_reason);
+        j["rejected"] = Json(rejected);  // an object even when empty
         j["rejected_total"] = rejected_total;
         j["error"] = errors;
         j["faces"] = faces;

@@ -356,15 +356,8 @@ Json to_json(const CleanReport& r) {
 }
 
 Json to_json(const SequenceStats& s) {
-    Json j;
-    j["faces"] = s.faces;
-    j["base_faces"] = s.base_faces;
-    j["vsplits"] = s.vsplits;
-    j["boundary_vsplits"] = s.boundary_vsplits;
-    j["dropped_vsplits"] = s.dropped_vsplits;
-    j["tokens"] = s.tokens;
+    Json j = Json::parse(s.to_json());
     j["meshxl_ratio"] = rounded(s.meshxl_ratio());
-    j["without_halfedge_tokens"] = s.without_halfedge_tokens();
     return j;
 }
 

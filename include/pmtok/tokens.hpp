@@ -57,6 +57,9 @@ struct SequenceStats {
     size_t without_halfedge_tokens() const {
         return 3 + base_tokens() + 15 * (vsplits - boundary_vsplits) + 13 * boundary_vsplits;
     }
+    // {"faces", "base_faces", "vsplits", "boundary_vsplits", "dropped_vsplits", "tokens",
+    //  "meshxl_ratio", "without_halfedge_tokens"}: the form token files and the CLI report.
+    std::string to_json() const;
 };
 
 // M0 in canonical order (as the reference's sort_quantized_mesh): vertices ascending by (y, x, z),

@@ -483,18 +483,22 @@ QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& v
 }
 
 QuantizedMesh decode_max_faces(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_faces) {
-    // Faces only grow with each split, so decode everything once and step back to the budget.
-    ProgressiveMesh pm = decode(tokens, vocab);
-    LodCursor cursor(std::move(pm));
-    size_t faces = cursor.faces().size();
-    while (cursor.level() < cursor.levels()) {
-        const VSplit& next = cursor.progressive().splits[cursor.level()];
-        const size_t grown = faces + (next.is_boundary() ? 1 : 2);
-        if (grown > max_faces) break;
-        cursor.refine();
-        faces = grown;
-    }
-    return cursor.mesh();
+    // One pass: at each vsplit boundary, peek whether the next vsplit (a <nil> at its l or r slot
+    // makes it a border split, adding one face instead of two) would exceed the budget.
+    size_t faces = 0;
+    return run(tokens, vocab, {},
+               [&](const Decoder& d) {
+                   if (d.splits_applied() == 0) faces = d.mesh().faces.size();  // M0, once
+                   const size_t i = d.position();
+                   if (i >= tokens.size() || tokens[i] == vocab.eos) return false;
+                   const bool border = (i + 3 < tokens.size() && tokens[i + 3] == vocab.nil) ||
+                                       (i + 6 < tokens.size() && tokens[i + 6] == vocab.nil);
+                   const size_t grown = faces + (border ? 1 : 2);
+                   if (grown > max_faces) return true;
+                   faces = grown;
+                   return false;
+               })
+        .mesh();
 }
 
 }  // namespace pmtok

@@ -5,7 +5,7 @@
 namespace pmtok {
 
 ReplayMesh::ReplayMesh(const QuantizedMesh& base)
-    : bins_(base.bins), positions_(base.positions), first_corner_(base.positions.size(), kNil),
+    : positions_(base.positions), first_corner_(base.positions.size(), kNil),
       index_(base.positions.size()) {
     for (uint32_t v = 0; v < positions_.size(); ++v) index_.insert(pack(positions_[v]), v);
     faces_.reserve(base.faces.size());

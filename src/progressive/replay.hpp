@@ -18,7 +18,6 @@ public:
     // Precondition: `base` is a valid oriented manifold with unique positions (checked by callers).
     explicit ReplayMesh(const QuantizedMesh& base);
 
-    uint32_t bins() const { return bins_; }
     const std::vector<GridPoint>& positions() const { return positions_; }
     const std::vector<Triangle>& faces() const { return faces_; }
     size_t applied() const { return undo_.size(); }
@@ -66,7 +65,6 @@ private:
         uint8_t added_faces;
     };
 
-    uint32_t bins_ = 0;
     std::vector<GridPoint> positions_;
     std::vector<Triangle> faces_;
     // The corners at each vertex as a singly linked list (unordered): no allocation per vertex.

@@ -1,3 +1,5 @@
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <numeric>
 
@@ -60,6 +62,19 @@ SequenceStats plan(const ProgressiveMesh& pm, size_t max_tokens) {
 }
 
 }  // namespace
+
+std::string SequenceStats::to_json() const {
+    nlohmann::ordered_json j;
+    j["faces"] = faces;
+    j["base_faces"] = base_faces;
+    j["vsplits"] = vsplits;
+    j["boundary_vsplits"] = boundary_vsplits;
+    j["dropped_vsplits"] = dropped_vsplits;
+    j["tokens"] = tokens;
+    j["meshxl_ratio"] = meshxl_ratio();
+    j["without_halfedge_tokens"] = without_halfedge_tokens();
+    return j.dump();
+}
 
 SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens) { return plan(pm, max_tokens); }
 

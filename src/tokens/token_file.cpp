@@ -359,19 +359,6 @@ std::vector<Token> parse_txt(const std::string& bytes, const std::string& name) 
 
 // ---- json ----------------------------------------------------------------------------------------
 
-nlohmann::ordered_json stats_json(const SequenceStats& s) {
-    nlohmann::ordered_json j;
-    j["faces"] = s.faces;
-    j["base_faces"] = s.base_faces;
-    j["vsplits"] = s.vsplits;
-    j["boundary_vsplits"] = s.boundary_vsplits;
-    j["dropped_vsplits"] = s.dropped_vsplits;
-    j["tokens"] = s.tokens;
-    j["meshxl_ratio"] = s.meshxl_ratio();
-    j["without_halfedge_tokens"] = s.without_halfedge_tokens();
-    return j;
-}
-
 std::string json_bytes(const TokenFile& f) {
     // Pretty-printed header fields, and the token array on one line (one token per line would make
     // files unreadable).
@@ -381,7 +368,7 @@ std::string json_bytes(const TokenFile& f) {
     out += "  \"vocabulary\": " + nlohmann::ordered_json::parse(f.vocab.to_json()).dump() + ",\n";
     out += "  \"source\": " + nlohmann::json(f.source).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
            ",\n";
-    if (f.has_stats) out += "  \"stats\": " + stats_json(f.stats).dump() + ",\n";
+    if (f.has_stats) out += "  \"stats\": " + f.stats.to_json() + ",\n";
     out += "  \"tokens\": [";
     for (size_t i = 0; i < f.tokens.size(); ++i) {
         if (i) out += ", ";

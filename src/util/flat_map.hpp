@@ -14,9 +14,6 @@ namespace pmtok {
 inline uint64_t pack(const GridPoint& p) {
     return (uint64_t(p[0]) << 32) | (uint64_t(p[1]) << 16) | uint64_t(p[2]);
 }
-inline GridPoint unpack(uint64_t key) {
-    return {uint16_t(key >> 32), uint16_t(key >> 16), uint16_t(key)};
-}
 
 template <typename V>
 class FlatMap64 {
@@ -26,10 +23,6 @@ public:
     explicit FlatMap64(size_t expected = 16) { rehash(capacity_for(expected)); }
 
     size_t size() const { return size_; }
-    void clear() {
-        for (auto& slot : slots_) slot.first = kEmpty;
-        size_ = 0;
-    }
     void reserve(size_t n) {
         if (capacity_for(n) > slots_.size()) rehash(capacity_for(n));
     }
@@ -76,11 +69,6 @@ public:
         return true;
     }
 
-    template <typename F>
-    void for_each(F&& f) const {
-        for (const auto& slot : slots_)
-            if (slot.first != kEmpty) f(slot.first, slot.second);
-    }
 
 private:
     static size_t capacity_for(size_t n) {
