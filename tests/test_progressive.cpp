@@ -4,7 +4,13 @@
 #include "mesh_checks.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
+#include "pmtok/io.hpp"
 #include "pmtok/progressive.hpp"
+#include "progressive/quadric.hpp"
+#include "util/flat_map.hpp"
+
+#include <map>
+#include <set>
 
 using namespace pmtok;
 
@@ -226,4 +232,45 @@ TEST(LodCursor, RejectsAnInvalidBase) {
     QuantizedMesh bad = tetra();
     std::swap(bad.faces[0][1], bad.faces[0][2]);
     EXPECT_THROW(LodCursor(ProgressiveMesh{bad, {}}), Error);
+}
+
+namespace {
+
+// The direction rule of docs/format.md, replayed independently of the engine: each collapse keeps
+// the endpoint that costs less under Q_s + Q_t, and on a tie the smaller (x, y, z).
+void expect_cheaper_direction_every_time(const QuantizedMesh& mesh) {
+    std::map<GridPoint, Quadric> quadric;
+    std::set<std::pair<uint32_t, uint32_t>> directed;
+    for (const Triangle& f : mesh.faces)
+        for (int i = 0; i < 3; ++i) directed.insert({f[i], f[(i + 1) % 3]});
+    const auto& p = mesh.positions;
+    for (const Triangle& f : mesh.faces) {  // summed in the engine's order: the sums decide ties
+        const Quadric q = face_quadric(p[f[1]], p[f[2]], p[f[0]]);
+        for (uint32_t v : f) quadric[p[v]] += q;
+        for (int i = 0; i < 3; ++i) {
+            const uint32_t u = f[i], v = f[(i + 1) % 3], w = f[(i + 2) % 3];
+            if (directed.count({v, u})) continue;
+            const Quadric b = border_quadric(p[u], p[v], p[w]);
+            quadric[p[u]] += b, quadric[p[v]] += b;
+        }
+    }
+    const ProgressiveMesh pm = simplify(mesh, Engine::fast);
+    for (size_t k = pm.splits.size(); k-- > 0;) {
+        const VSplit& split = pm.splits[k];
+        const Quadric q = quadric.at(split.s) + quadric.at(split.t);
+        const double cs = q.evaluate(split.s), ct = q.evaluate(split.t);
+        ASSERT_TRUE(cs < ct || (cs == ct && pack(split.s) < pack(split.t)))
+            << "collapse " << pm.splits.size() - 1 - k << " keeps the dearer end: " << cs << " vs " << ct;
+        quadric[split.s] = q;
+        quadric.erase(split.t);
+    }
+}
+
+}  // namespace
+
+TEST(FastEngine, EveryCollapseKeepsTheCheaperEnd) {
+    expect_cheaper_direction_every_time(prepared(gen::icosphere(4), 128));
+    expect_cheaper_direction_every_time(prepared(gen::torus(40, 24), 64));
+    expect_cheaper_direction_every_time(prepared(gen::grid(30), 32));
+    expect_cheaper_direction_every_time(prepared(read_mesh(std::string(PMTOK_DATA_DIR) + "/bunny.obj"), 128));
 }
