@@ -24,43 +24,41 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
         for (const GridPoint& p : mesh.positions)
             if (!seen.insert(pack(p), 1).second) not_manifold("two vertices share a position");
     }
-    m.vertex.resize(nc);
+    m.corners.assign(nc, {CornerMesh::kNone, CornerMesh::kNone, CornerMesh::kNone});
     std::vector<uint32_t> start(nv + 1, 0);  // corners leaving v: leaving[start[v] .. start[v + 1])
     for (size_t f = 0; f < nf; ++f) {
         const Triangle& t = mesh.faces[f];
         for (uint32_t v : t)
             if (v >= nv) not_manifold("a face uses a vertex index out of range");
         if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) not_manifold("a face repeats a vertex");
-        for (uint32_t i = 0; i < 3; ++i) m.vertex[3 * f + i] = t[i], ++start[t[i] + 1];
+        for (uint32_t i = 0; i < 3; ++i) m.corners[3 * f + i].vertex = t[i], ++start[t[i] + 1];
     }
     for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
     std::vector<uint32_t> leaving(nc);
     {
         std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-        for (uint32_t c = 0; c < nc; ++c) leaving[fill[m.vertex[c]]++] = c;
+        for (uint32_t c = 0; c < nc; ++c) leaving[fill[m.corners[c].vertex]++] = c;
     }
-    m.opposite.assign(nc, CornerMesh::kNone);
-    m.edge.resize(nc);
     m.corner_of.assign(nv, CornerMesh::kNone);
     m.edge_corner.reserve(nf * 3 / 2 + 3);
     auto corner_from = [&](uint32_t a, uint32_t b, uint32_t skip) {  // a corner a -> b other than skip
         for (uint32_t k = start[a]; k < start[a + 1]; ++k) {
             const uint32_t c = leaving[k];
-            if (c != skip && m.vertex[CornerMesh::next(c)] == b) return c;
+            if (c != skip && m.corners[CornerMesh::next(c)].vertex == b) return c;
         }
         return CornerMesh::kNone;
     };
     for (uint32_t c = 0; c < nc; ++c) {
-        const uint32_t a = m.vertex[c], b = m.vertex[CornerMesh::next(c)];
+        const uint32_t a = m.corners[c].vertex, b = m.corners[CornerMesh::next(c)].vertex;
         if (corner_from(a, b, c) != CornerMesh::kNone)
             not_manifold("an edge is used twice in one direction (non-manifold or inconsistently oriented)");
         m.corner_of[a] = c;
         const uint32_t twin = corner_from(b, a, CornerMesh::kNone);
-        m.opposite[c] = twin;
+        m.corners[c].opposite = twin;
         if (twin < c) {
-            m.edge[c] = m.edge[twin];
+            m.corners[c].edge = m.corners[twin].edge;
         } else {
-            m.edge[c] = uint32_t(m.edge_corner.size());
+            m.corners[c].edge = uint32_t(m.edge_corner.size());
             m.edge_corner.push_back(c);  // the edge's first use gives its direction
         }
     }
@@ -68,8 +66,8 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
     {
         std::vector<uint8_t> border_starts(nv, 0);
         for (uint32_t c = 0; c < 3 * nf; ++c) {
-            if (m.opposite[c] != CornerMesh::kNone) continue;
-            if (border_starts[m.vertex[CornerMesh::next(c)]]++)
+            if (m.corners[c].opposite != CornerMesh::kNone) continue;
+            if (border_starts[m.corners[CornerMesh::next(c)].vertex]++)
                 not_manifold("a vertex where two boundaries meet (bow-tie)");
         }
     }
@@ -92,8 +90,8 @@ QuantizedMesh extract_mesh(const CornerMesh& m, const std::vector<GridPoint>& gr
         id[v] = uint32_t(out.positions.size());
         out.positions.push_back(grid[v]);
     }
-    for (size_t c = 0; c < m.vertex.size(); c += 3)
-        if (m.vertex[c] != CornerMesh::kNone) out.faces.push_back({id[m.vertex[c]], id[m.vertex[c + 1]], id[m.vertex[c + 2]]});
+    for (size_t c = 0; c < m.corners.size(); c += 3)
+        if (m.corners[c].vertex != CornerMesh::kNone) out.faces.push_back({id[m.corners[c].vertex], id[m.corners[c + 1].vertex], id[m.corners[c + 2].vertex]});
     return out;
 }
 

@@ -1,6 +1,7 @@
 // The fast engine's mesh: a corner table, 12 bytes per corner. Corner c = 3 * face + i is the
-// halfedge from vertex[c] to vertex[next(c)]; opposite[c] is its twin or kNone on the border. Border
-// halfedges are not stored, which is what makes it several times smaller than a Surface_mesh.
+// halfedge from corners[c].vertex to corners[next(c)].vertex; its opposite is its twin or kNone on
+// the border. Border halfedges are not stored, which is what makes it several times smaller than a
+// Surface_mesh; a face's three corners share a cache line or two.
 #pragma once
 
 #include <cstdint>
@@ -13,9 +14,12 @@ namespace pmtok {
 struct CornerMesh {
     static constexpr uint32_t kNone = ~uint32_t(0);
 
-    std::vector<uint32_t> vertex;       // per corner; kNone once its face is removed
-    std::vector<uint32_t> opposite;     // per corner
-    std::vector<uint32_t> edge;         // per corner: the undirected edge id
+    struct Corner {
+        uint32_t vertex;    // kNone once the face is removed
+        uint32_t opposite;  // the twin corner, kNone on the border
+        uint32_t edge;      // the undirected edge id
+    };
+    std::vector<Corner> corners;
     std::vector<uint32_t> corner_of;    // per vertex: one corner leaving it; kNone once removed
     std::vector<uint32_t> edge_corner;  // per edge: one live corner of it
     uint32_t bins = 0;
@@ -31,14 +35,14 @@ struct CornerMesh {
         const uint32_t first = corner_of[v];
         for (uint32_t c = first;;) {
             f(c);
-            c = opposite[prev(c)];
+            c = corners[prev(c)].opposite;
             if (c == first) return false;
             if (c == kNone) break;
         }
-        for (uint32_t o = opposite[first]; o != kNone;) {
+        for (uint32_t o = corners[first].opposite; o != kNone;) {
             const uint32_t c = next(o);
             f(c);
-            o = opposite[c];
+            o = corners[c].opposite;
         }
         return true;
     }
@@ -49,19 +53,19 @@ struct CornerMesh {
     bool for_each_edge(uint32_t v, F&& f) const {
         const uint32_t first = corner_of[v];
         for (uint32_t c = first;;) {
-            f(vertex[next(c)], edge[c]);
+            f(corners[next(c)].vertex, corners[c].edge);
             const uint32_t p = prev(c);
-            c = opposite[p];
+            c = corners[p].opposite;
             if (c == first) return false;
             if (c == kNone) {
-                f(vertex[p], edge[p]);
+                f(corners[p].vertex, corners[p].edge);
                 break;
             }
         }
-        for (uint32_t o = opposite[first]; o != kNone;) {
+        for (uint32_t o = corners[first].opposite; o != kNone;) {
             const uint32_t c = next(o);
-            f(vertex[next(c)], edge[c]);
-            o = opposite[c];
+            f(corners[next(c)].vertex, corners[c].edge);
+            o = corners[c].opposite;
         }
         return true;
     }

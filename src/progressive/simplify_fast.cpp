@@ -28,39 +28,30 @@ class FastSimplifier {
 public:
     static constexpr uint32_t kNone = CornerMesh::kNone;
 
-    explicit FastSimplifier(const QuantizedMesh& mesh)
-        : m_(build_corner_mesh(mesh)), grid_(mesh.positions), queue_(m_.edges()) {
-        const size_t nv = grid_.size(), ne = m_.edges();
-        quadric_.assign(nv, Quadric{});
-        mark_.assign(nv, 0);
-        parked_at_.assign(nv, 0);
-        cost_.assign(ne, 0);
-        keep_source_.assign(ne, 0);
+    explicit FastSimplifier(const QuantizedMesh& mesh) : m_(build_corner_mesh(mesh)), queue_(m_.edges()) {
+        vertices_.resize(mesh.positions.size());
+        for (size_t v = 0; v < vertices_.size(); ++v) vertices_[v].p = mesh.positions[v];
         // Summed in the order build_surface_mesh's faces and halfedges come, so the floating-point
         // sums (and hence every tie) are the ones CGAL's policies see.
-        for (uint32_t c0 = 0; c0 < m_.vertex.size(); c0 += 3) {
-            const uint32_t a = m_.vertex[c0], b = m_.vertex[c0 + 1], c = m_.vertex[c0 + 2];
-            const Quadric q = face_quadric(grid_[b], grid_[c], grid_[a]);
-            quadric_[a] += q, quadric_[b] += q, quadric_[c] += q;
+        for (uint32_t c0 = 0; c0 < m_.corners.size(); c0 += 3) {
+            const uint32_t a = vertex(c0), b = vertex(c0 + 1), c = vertex(c0 + 2);
+            const Quadric q = face_quadric(pos(b), pos(c), pos(a));
+            vertices_[a].q += q, vertices_[b].q += q, vertices_[c].q += q;
             for (uint32_t k = c0; k < c0 + 3; ++k) {
-                if (m_.opposite[k] != kNone) continue;
-                const uint32_t u = m_.vertex[k], v = m_.vertex[next(k)], w = m_.vertex[prev(k)];
-                const Quadric bq = border_quadric(grid_[u], grid_[v], grid_[w]);
-                quadric_[u] += bq, quadric_[v] += bq;
+                if (m_.corners[k].opposite != kNone) continue;
+                const uint32_t u = vertex(k), v = vertex(next(k)), w = vertex(prev(k));
+                const Quadric bq = border_quadric(pos(u), pos(v), pos(w));
+                vertices_[u].q += bq, vertices_[v].q += bq;
             }
         }
-        for (uint32_t e = 0; e < ne; ++e) {
-            evaluate(e);
-            queue_.set(e, cost_[e]);
-        }
+        for (uint32_t e = 0; e < m_.edges(); ++e) queue_.set(e, evaluate(e).cost);
     }
 
     ProgressiveMesh run(SimplifyReport& report) {
         std::vector<VSplit> collapses;
         // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
-            const uint32_t e = queue_.pop();
-            Edge edge = orient(e);
+            const Edge edge = orient(queue_.pop());
             VSplit record;
             switch (check(edge, record)) {
                 case Verdict::ok: break;
@@ -72,7 +63,9 @@ public:
         }
         report.collapses = collapses.size();
         ProgressiveMesh pm;
-        pm.base = extract_mesh(m_, grid_);
+        std::vector<GridPoint> grid(vertices_.size());
+        for (size_t v = 0; v < grid.size(); ++v) grid[v] = vertices_[v].p;
+        pm.base = extract_mesh(m_, grid);
         std::reverse(collapses.begin(), collapses.end());  // in place: no second copy at the peak
         pm.splits = std::move(collapses);
         return pm;
@@ -81,56 +74,67 @@ public:
 private:
     enum class Verdict { ok, topology, geometry };
 
+    // All a collapse reads of a vertex, in two cache lines (vertices are visited in random order).
+    struct alignas(32) Vertex {
+        Quadric q;
+        GridPoint p{};
+        uint32_t mark = 0;       // check(): neighbour of s in the current link test
+        uint32_t parked_at = 0;  // how many of its edges are parked
+    };
+    static_assert(sizeof(Vertex) == 96, "two cache lines per vertex");
+
     // A collapse of t into s: the corners of t -> s and s -> t (kNone on the border side).
     struct Edge {
         uint32_t s, t, ts, st;
     };
+    struct Priced {
+        double cost;
+        bool keep_source;  // of the edge's corner in m_.edge_corner
+    };
 
     static uint32_t next(uint32_t c) { return CornerMesh::next(c); }
-    bool parked(uint32_t e) const { return !queue_.contains(e); }  // any live edge out of the queue
-    void park(const Edge& e) { ++parked_at_[e.s], ++parked_at_[e.t]; }
-    // Puts edge e (with ends a, b) back in the queue with its cost as it stands.
-    void unpark(uint32_t e, uint32_t a, uint32_t b) {
-        --parked_at_[a], --parked_at_[b];
-        queue_.set(e, cost_[e]);
-    }
     static uint32_t prev(uint32_t c) { return CornerMesh::prev(c); }
+    uint32_t vertex(uint32_t c) const { return m_.corners[c].vertex; }
+    const GridPoint& pos(uint32_t v) const { return vertices_[v].p; }
 
-    Edge orient(uint32_t e) const {
-        const uint32_t c = m_.edge_corner[e], o = m_.opposite[c];
-        const uint32_t a = m_.vertex[c], b = m_.vertex[next(c)];
-        return keep_source_[e] ? Edge{a, b, o, c} : Edge{b, a, c, o};
-    }
-
-    // Cost of the edge in its cheaper direction (the survivor keeps its own position).
-    void evaluate(uint32_t e) {
+    // The cost of the edge in its cheaper direction (the survivor keeps its own position). Not
+    // stored: a parked edge's ends have not changed since it was priced (or it would be in the
+    // queue), so pricing it again gives the same answer.
+    Priced evaluate(uint32_t e) const {
         const uint32_t c = m_.edge_corner[e];
-        const uint32_t a = m_.vertex[c], b = m_.vertex[next(c)];
-        const Quadric q = quadric_[a] + quadric_[b];
-        const double ca = q.evaluate(grid_[a]), cb = q.evaluate(grid_[b]);
-        bool keep_a = ca < cb;
-        if (ca == cb) keep_a = pack(grid_[a]) < pack(grid_[b]);
-        keep_source_[e] = keep_a;
-        cost_[e] = keep_a ? ca : cb;
+        const Vertex &a = vertices_[vertex(c)], &b = vertices_[vertex(next(c))];
+        const Quadric q = a.q + b.q;
+        const double ca = q.evaluate(a.p), cb = q.evaluate(b.p);
+        const bool keep_a = ca != cb ? ca < cb : pack(a.p) < pack(b.p);
+        return {keep_a ? ca : cb, keep_a};
     }
+    Edge orient(uint32_t e) const {
+        const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
+        const uint32_t a = vertex(c), b = vertex(next(c));
+        return evaluate(e).keep_source ? Edge{a, b, o, c} : Edge{b, a, c, o};
+    }
+
+    bool parked(uint32_t e) const { return !queue_.contains(e); }  // any live edge out of the queue
+    void park(const Edge& e) { ++vertices_[e.s].parked_at, ++vertices_[e.t].parked_at; }
+    void unpark(uint32_t a, uint32_t b) { --vertices_[a].parked_at, --vertices_[b].parked_at; }
 
     Verdict check(const Edge& e, VSplit& record) {
         const uint32_t s = e.s, t = e.t;
-        record.s = grid_[s], record.t = grid_[t];
+        record.s = pos(s), record.t = pos(t);
         record.has_l = e.ts != kNone;
         record.has_r = e.st != kNone;
-        if (record.has_l) record.l = grid_[m_.vertex[prev(e.ts)]];
-        if (record.has_r) record.r = grid_[m_.vertex[prev(e.st)]];
+        if (record.has_l) record.l = pos(vertex(prev(e.ts)));
+        if (record.has_r) record.r = pos(vertex(prev(e.st)));
 
         // Link condition: s and t share exactly the apexes of the faces on the edge.
         ++epoch_;
         size_t s_degree = 0, t_degree = 0, common = 0;
         const bool s_border = m_.for_each_edge(s, [&](uint32_t x, uint32_t) {
-            mark_[x] = epoch_;
+            vertices_[x].mark = epoch_;
             ++s_degree;
         });
         const bool t_border = m_.for_each_edge(t, [&](uint32_t x, uint32_t) {
-            common += x != s && mark_[x] == epoch_;
+            common += x != s && vertices_[x].mark == epoch_;
             ++t_degree;
         });
         if (common != size_t(record.has_l) + size_t(record.has_r)) return Verdict::topology;
@@ -140,19 +144,20 @@ private:
         } else {
             // A lone triangle (all three edges on the border) is as coarse as an open part gets.
             const uint32_t inner = record.has_l ? e.ts : e.st;
-            if (m_.opposite[next(inner)] == kNone && m_.opposite[prev(inner)] == kNone) return Verdict::topology;
+            if (m_.corners[next(inner)].opposite == kNone && m_.corners[prev(inner)].opposite == kNone)
+                return Verdict::topology;
         }
 
         // Geometry: the faces that move from t to s keep a positive-area normal on the same side.
-        const GridPoint& ps = grid_[s];
-        const GridPoint& pt = grid_[t];
+        const GridPoint& ps = pos(s);
+        const GridPoint& pt = pos(t);
         bool flips = false;
         m_.for_each_corner(t, [&](uint32_t c) {
-            const uint32_t y = m_.vertex[next(c)], x = m_.vertex[prev(c)];  // face (x, t, y)
+            const uint32_t y = vertex(next(c)), x = vertex(prev(c));  // face (x, t, y)
             if (flips || x == s || y == s) return;
-            const I3 xy = isub(grid_[y], grid_[x]);
-            const I3 before = icross(isub(pt, grid_[x]), xy);
-            const I3 after = icross(isub(ps, grid_[x]), xy);
+            const I3 xy = isub(pos(y), pos(x));
+            const I3 before = icross(isub(pt, pos(x)), xy);
+            const I3 after = icross(isub(ps, pos(x)), xy);
             flips = idot(before, after) <= 0;
         });
         return flips ? Verdict::geometry : Verdict::ok;
@@ -163,56 +168,51 @@ private:
     // the faces beyond them become twins across it. Returns a live corner leaving s.
     uint32_t remove_face(uint32_t c) {
         const uint32_t gone = prev(c), kept = next(c);
-        const uint32_t o_gone = m_.opposite[gone], o_kept = m_.opposite[kept];
-        const uint32_t kept_edge = m_.edge[kept], gone_edge = m_.edge[gone];
-        if (parked(gone_edge)) --parked_at_[m_.vertex[gone]], --parked_at_[m_.vertex[c]];
-        queue_.remove(gone_edge);
-        if (o_gone != kNone) m_.opposite[o_gone] = o_kept, m_.edge[o_gone] = kept_edge;
-        if (o_kept != kNone) m_.opposite[o_kept] = o_gone;
-        m_.edge_corner[kept_edge] = o_gone != kNone ? o_gone : o_kept;
+        CornerMesh::Corner &g = m_.corners[gone], &k = m_.corners[kept];
+        const uint32_t o_gone = g.opposite, o_kept = k.opposite;
+        if (parked(g.edge)) unpark(g.vertex, vertex(c));
+        queue_.remove(g.edge);
+        if (o_gone != kNone) m_.corners[o_gone].opposite = o_kept, m_.corners[o_gone].edge = k.edge;
+        if (o_kept != kNone) m_.corners[o_kept].opposite = o_gone;
+        m_.edge_corner[k.edge] = o_gone != kNone ? o_gone : o_kept;
         // The apex z keeps a corner; of x and y (s and t, renamed to s) so does s.
-        const uint32_t apex = m_.vertex[gone];
-        m_.corner_of[apex] = o_kept != kNone ? o_kept : next(o_gone);
-        const uint32_t leaving_s = o_gone != kNone ? o_gone : next(o_kept);
-        m_.vertex[c] = m_.vertex[gone] = m_.vertex[kept] = kNone;
-        return leaving_s;
+        m_.corner_of[g.vertex] = o_kept != kNone ? o_kept : next(o_gone);
+        m_.corners[c].vertex = g.vertex = k.vertex = kNone;
+        return o_gone != kNone ? o_gone : next(o_kept);
     }
 
     void collapse(const Edge& e) {
         const uint32_t s = e.s, t = e.t;
-        m_.for_each_corner(t, [&](uint32_t c) { m_.vertex[c] = s; });
-        parked_at_[s] += parked_at_[t];  // t's edges are s's now
+        m_.for_each_corner(t, [&](uint32_t c) { m_.corners[c].vertex = s; });
+        Vertex &vs = vertices_[s], &vt = vertices_[t];
+        vs.parked_at += vt.parked_at;  // t's edges are s's now
         // Face t -> s -> l keeps s-l; face s -> t -> r keeps t-r (which becomes s-r) — see remove_face.
         uint32_t leaving_s = kNone;
         if (e.ts != kNone) leaving_s = remove_face(e.ts);
         if (e.st != kNone) leaving_s = remove_face(e.st);
         m_.corner_of[s] = leaving_s;
         m_.corner_of[t] = kNone;
-        quadric_[s] = quadric_[s] + quadric_[t];
+        vs.q = vs.q + vt.q;
 
         m_.for_each_edge(s, [&](uint32_t x, uint32_t a) {
-            evaluate(a);
-            if (parked(a)) --parked_at_[s], --parked_at_[x];
-            queue_.set(a, cost_[a]);
+            if (parked(a)) unpark(s, x);
+            queue_.set(a, evaluate(a).cost);
         });
         // Edges refused before may have become valid now that the neighbourhood changed: those at
         // s's neighbours go back in the queue. The counts spare walking the 2-ring when there are none.
         m_.for_each_edge(s, [&](uint32_t x, uint32_t) {
-            if (parked_at_[x] == 0) return;
+            if (vertices_[x].parked_at == 0) return;
             m_.for_each_edge(x, [&](uint32_t y, uint32_t b) {
-                if (parked(b)) unpark(b, x, y);
+                if (!parked(b)) return;
+                unpark(x, y);
+                queue_.set(b, evaluate(b).cost);
             });
         });
     }
 
     CornerMesh m_;
-    std::vector<GridPoint> grid_;
-    std::vector<Quadric> quadric_;
-    std::vector<uint32_t> mark_;
+    std::vector<Vertex> vertices_;
     uint32_t epoch_ = 0;
-    std::vector<uint32_t> parked_at_;  // per vertex: how many of its edges are parked
-    std::vector<double> cost_;
-    std::vector<uint8_t> keep_source_;
     IndexedHeap queue_;
 };
 
