@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pmtok/types.hpp"
+#include "util/huge_pages.hpp"
 
 namespace pmtok {
 
@@ -19,9 +20,9 @@ struct CornerMesh {
         uint32_t opposite;  // the twin corner, kNone on the border
         uint32_t edge;      // the undirected edge id
     };
-    std::vector<Corner> corners;
-    std::vector<uint32_t> corner_of;    // per vertex: one corner leaving it; kNone once removed
-    std::vector<uint32_t> edge_corner;  // per edge: one live corner of it
+    HugeVector<Corner> corners;
+    HugeVector<uint32_t> corner_of;    // per vertex: one corner leaving it; kNone once removed
+    HugeVector<uint32_t> edge_corner;  // per edge: one live corner of it
     uint32_t bins = 0;
 
     static uint32_t next(uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }

@@ -211,7 +211,7 @@ private:
     }
 
     CornerMesh m_;
-    std::vector<Vertex> vertices_;
+    HugeVector<Vertex> vertices_;
     uint32_t epoch_ = 0;
     IndexedHeap queue_;
 };

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "util/huge_pages.hpp"
+
 namespace pmtok {
 
 class IndexedHeap {
@@ -90,8 +92,8 @@ private:
         place(i, e);
     }
 
-    std::vector<Entry> heap_;
-    std::vector<uint32_t> slot_;
+    HugeVector<Entry> heap_;
+    HugeVector<uint32_t> slot_;
 };
 
 }  // namespace pmtok
