@@ -52,8 +52,12 @@ public:
         // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
             const Edge edge = orient(queue_.pop());
+            const uint32_t next_edge = queue_.empty() ? kNone : queue_.top();
+            if (next_edge != kNone) __builtin_prefetch(&m_.edge_corner[next_edge]);
             VSplit record;
-            switch (check(edge, record)) {
+            const Verdict verdict = check(edge, record);
+            if (next_edge != kNone) prefetch_edge(next_edge);
+            switch (verdict) {
                 case Verdict::ok: break;
                 case Verdict::topology: ++report.rejected_by_topology, park(edge); continue;
                 case Verdict::geometry: ++report.rejected_by_geometry, park(edge); continue;
@@ -112,6 +116,18 @@ private:
         const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
         const uint32_t a = vertex(c), b = vertex(next(c));
         return evaluate(e).keep_source ? Edge{a, b, o, c} : Edge{b, a, c, o};
+    }
+
+    // The next pop is most likely the top of now (a collapse seldom makes a cheaper edge): its
+    // corner is fetched while this collapse is checked, its faces and ends while it is applied.
+    void prefetch_edge(uint32_t e) const {
+        const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
+        if (o != kNone) __builtin_prefetch(&m_.corners[o]);
+        for (const uint32_t v : {vertex(c), vertex(next(c))}) {
+            const char* record = reinterpret_cast<const char*>(&vertices_[v]);
+            __builtin_prefetch(record);
+            __builtin_prefetch(record + sizeof(Vertex) - 1);
+        }
     }
 
     bool parked(uint32_t e) const { return !queue_.contains(e); }  // any live edge out of the queue
