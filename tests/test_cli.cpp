@@ -134,7 +134,7 @@ TEST(Cli, VersionAndHelp) {
     TempDir dir;
     CliRun r = pmtok_run(dir, "--version");
     EXPECT_EQ(r.code, 0);
-    EXPECT_EQ(r.out, "pmtok 0.1.0\n");
+    EXPECT_EQ(r.out, "pmtok " PMTOK_VERSION "\n");
     r = pmtok_run(dir, "--help");
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos);
