@@ -3,7 +3,6 @@
 // million-face mesh also misses the TLB, and first touches fault page by page.
 #pragma once
 
-#include <cstdlib>
 #include <new>
 #include <vector>
 #if defined(__linux__)
@@ -17,6 +16,7 @@ struct HugePageAllocator {
     using value_type = T;
     static constexpr size_t kHuge = size_t(2) << 20;
     static constexpr size_t kWorth = size_t(16) << 20;  // below this, zeroing whole huge pages costs more
+    static constexpr size_t small_alignment = alignof(T) > sizeof(void*) ? alignof(T) : sizeof(void*);
 
     HugePageAllocator() = default;
     template <typename U>
@@ -24,20 +24,16 @@ struct HugePageAllocator {
 
     T* allocate(size_t n) {
         const size_t bytes = n * sizeof(T);
-        if (bytes < kWorth) return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
+        if (bytes < kWorth) return static_cast<T*>(::operator new(bytes, std::align_val_t(small_alignment)));
         const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-        void* p = std::aligned_alloc(kHuge, rounded);
-        if (!p) throw std::bad_alloc();
+        void* p = ::operator new(rounded, std::align_val_t(kHuge));
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
         madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure just means small pages
 #endif
         return static_cast<T*>(p);
     }
     void deallocate(T* p, size_t n) {
-        if (n * sizeof(T) < kWorth)
-            ::operator delete(p, std::align_val_t(alignof(T)));
-        else
-            std::free(p);
+        ::operator delete(p, std::align_val_t(n * sizeof(T) < kWorth ? small_alignment : kHuge));
     }
     template <typename U>
     bool operator==(const HugePageAllocator<U>&) const { return true; }
