@@ -34,18 +34,20 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
         for (uint32_t i = 0; i < 3; ++i) m.corners[3 * f + i].vertex = t[i], ++start[t[i] + 1];
     }
     for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    std::vector<uint32_t> leaving(nc);
+    struct Leaving {
+        uint32_t to, corner;
+    };
+    std::vector<Leaving> leaving(nc);  // the target next to the corner: a scan reads one array
     {
         std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-        for (uint32_t c = 0; c < nc; ++c) leaving[fill[m.corners[c].vertex]++] = c;
+        for (uint32_t c = 0; c < nc; ++c)
+            leaving[fill[m.corners[c].vertex]++] = {m.corners[CornerMesh::next(c)].vertex, c};
     }
     m.corner_of.assign(nv, CornerMesh::kNone);
     m.edge_corner.reserve(nf * 3 / 2 + 3);
     auto corner_from = [&](uint32_t a, uint32_t b, uint32_t skip) {  // a corner a -> b other than skip
-        for (uint32_t k = start[a]; k < start[a + 1]; ++k) {
-            const uint32_t c = leaving[k];
-            if (c != skip && m.corners[CornerMesh::next(c)].vertex == b) return c;
-        }
+        for (uint32_t k = start[a]; k < start[a + 1]; ++k)
+            if (leaving[k].to == b && leaving[k].corner != skip) return leaving[k].corner;
         return CornerMesh::kNone;
     };
     for (uint32_t c = 0; c < nc; ++c) {
