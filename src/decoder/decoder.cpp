@@ -289,12 +289,10 @@ struct Decoder::State {
 
     // ---- whole sequences -----------------------------------------------------------------------
 
-    // Applies whole vsplits from tokens[from] on, straight on the replay mesh, skipping the per-token
-    // bookkeeping masks need. Returns false at the first problem (the caller then replays token by
-    // token to name it); true when the sequence ended with <eos>. Accepts exactly what feed() does.
-    bool bulk_splits(const std::vector<Token>& tokens, size_t from) {
+    // Reads whole vsplits from tokens[from] on into `splits`, checking only the token syntax;
+    // true when they end with the last token, an <eos>.
+    bool parse_splits(const std::vector<Token>& tokens, size_t from) {
         const size_t n = tokens.size();
-        mesh.reserve(mesh.positions().size() + (n - from) / 10 + 1, mesh.faces().size() + (n - from) / 5 + 2);
         splits.reserve(splits.size() + (n - from) / 10 + 1);
         size_t i = from;
         auto point = [&](GridPoint& p) {
@@ -306,30 +304,35 @@ struct Decoder::State {
             i += 3;
             return true;
         };
-        auto neighbour = [&](GridPoint& p, bool& has, uint32_t& v) {
-            if (i < n && tokens[i] == vocab.nil) {
-                ++i, has = false, v = kNil;
-                return true;
-            }
-            has = true;
-            return point(p) && (v = mesh.find(p)) != kNil;
+        auto neighbour = [&](GridPoint& p, bool& has) {
+            has = !(i < n && tokens[i] == vocab.nil);
+            return has ? point(p) : (++i, true);
         };
-        while (i < n) {
-            if (tokens[i] == vocab.eos) {
-                if (i + 1 != n) return false;
-                phase = Phase::done;
-                position = n;
-                return true;
-            }
+        while (i < n && tokens[i] != vocab.eos) {
             VSplit v;
-            uint32_t sv, lv, rv;
-            if (!point(v.s) || (sv = mesh.find(v.s)) == kNil) return false;
-            if (!neighbour(v.l, v.has_l, lv) || !neighbour(v.r, v.has_r, rv) || !point(v.t)) return false;
-            if (mesh.check(sv, lv, rv, v.t) != SplitError::none) return false;
-            mesh.apply(sv, lv, rv, v.t);
+            if (!point(v.s) || !neighbour(v.l, v.has_l) || !neighbour(v.r, v.has_r) || !point(v.t)) return false;
             splits.push_back(v);
         }
-        return false;
+        return i + 1 == n;
+    }
+
+    // Applies whole vsplits from tokens[from] on, straight on the replay mesh, skipping the per-token
+    // bookkeeping masks need. Returns false at the first problem (the caller then replays token by
+    // token to name it); true when the sequence ended with <eos>. Accepts exactly what feed() does.
+    bool bulk_splits(const std::vector<Token>& tokens, size_t from) {
+        const size_t first = splits.size();
+        if (!parse_splits(tokens, from)) return false;
+        const size_t count = splits.size() - first;
+        mesh.reserve(mesh.positions().size() + count, mesh.faces().size() + 2 * count);
+        // The splits are spatially random: load the next ones' hash slots while applying this one.
+        constexpr size_t kAhead = 8;
+        for (size_t k = first; k < splits.size(); ++k) {
+            if (k + kAhead < splits.size()) mesh.prefetch(splits[k + kAhead]);
+            if (mesh.apply(splits[k]) != SplitError::none) return false;
+        }
+        phase = Phase::done;
+        position = tokens.size();
+        return true;
     }
 
     // ---- the mask ----------------------------------------------------------------------------

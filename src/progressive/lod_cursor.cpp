@@ -44,11 +44,9 @@ bool LodCursor::refine() {
     const size_t k = level();
     if (k >= levels()) return false;
     const VSplit& v = state_->pm.splits[k];
-    ReplayMesh& m = state_->mesh;
-    const SplitError e = m.check(v);
+    const SplitError e = state_->mesh.apply(v);
     if (e != SplitError::none)
         throw Error(ErrorKind::invalid_sequence, "split " + std::to_string(k) + " is invalid: " + to_string(e));
-    m.apply(m.find(v.s), v.has_l ? m.find(v.l) : ReplayMesh::kNil, v.has_r ? m.find(v.r) : ReplayMesh::kNil, v.t);
     return true;
 }
 

@@ -112,13 +112,42 @@ SplitError ReplayMesh::check(uint32_t s, uint32_t l, uint32_t r, const GridPoint
     return SplitError::none;
 }
 
+namespace {
+
+struct SplitIds {
+    uint32_t s, l, r;
+    SplitError error;
+};
+
+// The vertex ids of a split's s, l and r, or the error that unknown positions make.
+SplitIds resolve(const ReplayMesh& m, const VSplit& split) {
+    SplitIds ids{m.find(split.s), ReplayMesh::kNil, ReplayMesh::kNil, SplitError::none};
+    if (ids.s == ReplayMesh::kNil) ids.error = SplitError::s_not_vertex;
+    else if (split.has_l && (ids.l = m.find(split.l)) == ReplayMesh::kNil) ids.error = SplitError::l_not_neighbor;
+    else if (split.has_r && (ids.r = m.find(split.r)) == ReplayMesh::kNil) ids.error = SplitError::r_not_neighbor;
+    return ids;
+}
+
+}  // namespace
+
 SplitError ReplayMesh::check(const VSplit& split) const {
-    const uint32_t s = find(split.s);
-    if (s == kNil) return SplitError::s_not_vertex;
-    uint32_t l = kNil, r = kNil;
-    if (split.has_l && (l = find(split.l)) == kNil) return SplitError::l_not_neighbor;
-    if (split.has_r && (r = find(split.r)) == kNil) return SplitError::r_not_neighbor;
-    return check(s, l, r, split.t);
+    const SplitIds ids = resolve(*this, split);
+    return ids.error != SplitError::none ? ids.error : check(ids.s, ids.l, ids.r, split.t);
+}
+
+SplitError ReplayMesh::apply(const VSplit& split) {
+    const SplitIds ids = resolve(*this, split);
+    if (ids.error != SplitError::none) return ids.error;
+    const SplitError e = check(ids.s, ids.l, ids.r, split.t);
+    if (e == SplitError::none) apply(ids.s, ids.l, ids.r, split.t);
+    return e;
+}
+
+void ReplayMesh::prefetch(const VSplit& split) const {
+    index_.prefetch(pack(split.s));
+    if (split.has_l) index_.prefetch(pack(split.l));
+    if (split.has_r) index_.prefetch(pack(split.r));
+    index_.prefetch(pack(split.t));
 }
 
 void ReplayMesh::apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) {

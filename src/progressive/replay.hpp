@@ -38,6 +38,10 @@ public:
     SplitError check(const VSplit& split) const;
     // Applies a split that check() accepted.
     void apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t);
+    // Applies the split if check() accepts it; returns check()'s verdict.
+    SplitError apply(const VSplit& split);
+    // A hint that `split` is applied soon: loads what its position lookups touch.
+    void prefetch(const VSplit& split) const;
     // Undoes the most recent split.
     void undo();
 

@@ -34,6 +34,8 @@ public:
         }
     }
     V* find(uint64_t key) { return const_cast<V*>(static_cast<const FlatMap64*>(this)->find(key)); }
+    // A hint that find(key) or insert(key) comes soon: loads the key's home slot.
+    void prefetch(uint64_t key) const { __builtin_prefetch(&slots_[home(key)]); }
 
     // Inserts (key, value) unless key is present; returns the stored value and whether it was new.
     std::pair<V*, bool> insert(uint64_t key, const V& value) {
@@ -68,7 +70,6 @@ public:
         --size_;
         return true;
     }
-
 
 private:
     static size_t capacity_for(size_t n) {
