@@ -94,6 +94,7 @@ TEST_P(BothEngines, TorusCannotReachATetrahedron) {
 
 TEST_P(BothEngines, ValidAtEveryLevelAndExact) {
     for (const Mesh& m : {gen::octahedron(), gen::icosphere(2), gen::torus(16, 10), gen::grid(8), gen::open_fan(9),
+                          gen::open_fan(40),  // a centre of degree 40: corner blocks grow several times
                           gen::combine(gen::icosphere(1), gen::grid(4), {3, 0, 0})}) {
         SCOPED_TRACE(m.faces.size());
         expect_valid_progressive(prepared(m), GetParam());

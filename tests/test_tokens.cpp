@@ -402,6 +402,39 @@ TEST(Decode, WholeSequencePathAcceptsExactlyWhatTheStateMachineAccepts) {
     EXPECT_GT(rejected, 0u);
 }
 
+TEST(Decode, LargeMeshesAgreeWithTheStateMachineToo) {
+    // Over some 16k vertices decode() prefetches splits ahead of applying them.
+    const ProgressiveMesh pm = encode_generated(gen::torus(160, 120), 4096);
+    const Vocabulary v = Vocabulary::reference(4096);
+    const std::vector<Token> good = serialize(pm, v);
+    ASSERT_GT(pm.base.positions.size() + pm.splits.size(), 16384u);
+    const ProgressiveMesh decoded = decode(good, v);
+    EXPECT_TRUE(same_mesh(reconstruct(decoded), reconstruct(pm)));
+    ASSERT_EQ(decoded.splits.size(), pm.splits.size());
+
+    // A corrupted token near the end is named exactly as feeding token by token names it.
+    std::mt19937 rng(11);
+    size_t rejected = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+        std::vector<Token> seq = good;
+        seq[seq.size() - 2 - rng() % 200] = v.coord(uint16_t(rng() % 4096));
+        Decoder d(v);
+        std::string expected;
+        for (size_t i = 0; i < seq.size() && expected.empty(); ++i)
+            if (const FeedResult r = d.feed(seq[i]); !r.ok())
+                expected = "token " + std::to_string(i) + " (id " + std::to_string(seq[i]) + "): " + to_string(r.error);
+        try {
+            decode(seq, v);
+            EXPECT_TRUE(expected.empty()) << "decode() accepted what the state machine rejects";
+        } catch (const Error& e) {
+            ASSERT_FALSE(expected.empty()) << e.what();
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what() << " vs " << expected;
+            ++rejected;
+        }
+    }
+    EXPECT_GT(rejected, 0u);
+}
+
 TEST(Mask, ExactUntilTheGridIsFull) {
     // With 2 bins there are 8 positions: walks fill planes, columns and finally the whole grid.
     const Vocabulary v = Vocabulary::reference(2);

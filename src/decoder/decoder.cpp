@@ -324,12 +324,7 @@ struct Decoder::State {
         if (!parse_splits(tokens, from)) return false;
         const size_t count = splits.size() - first;
         mesh.reserve(mesh.positions().size() + count, mesh.faces().size() + 2 * count);
-        // The splits are spatially random: load the next ones' hash slots while applying this one.
-        constexpr size_t kAhead = 8;
-        for (size_t k = first; k < splits.size(); ++k) {
-            if (k + kAhead < splits.size()) mesh.prefetch(splits[k + kAhead]);
-            if (mesh.apply(splits[k]) != SplitError::none) return false;
-        }
+        if (mesh.apply(splits.data() + first, count) != count) return false;
         phase = Phase::done;
         position = tokens.size();
         return true;

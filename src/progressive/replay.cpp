@@ -4,35 +4,66 @@
 
 namespace pmtok {
 
-ReplayMesh::ReplayMesh(const QuantizedMesh& base)
-    : positions_(base.positions), first_corner_(base.positions.size(), kNil),
-      index_(base.positions.size()) {
+void CornerLists::reserve(size_t vertices, size_t corners) {
+    spans_.reserve(vertices);
+    pool_.reserve(std::max(vertices << kMinLogCapacity, corners + corners / 2));
+}
+
+uint32_t CornerLists::capacity_class(uint32_t size) {
+    return size <= (uint32_t(1) << kMinLogCapacity) ? kMinLogCapacity : 32 - uint32_t(__builtin_clz(size - 1));
+}
+
+uint32_t CornerLists::allocate(uint32_t log_capacity) {
+    std::vector<uint32_t>& free = free_[log_capacity];
+    if (!free.empty()) {
+        const uint32_t begin = free.back();
+        free.pop_back();
+        return begin;
+    }
+    const uint32_t begin = uint32_t(pool_.size());
+    pool_.resize(pool_.size() + (size_t(1) << log_capacity));
+    return begin;
+}
+
+void CornerLists::pop_vertex() {
+    release(spans_.back());
+    spans_.pop_back();
+}
+
+void CornerLists::grow(Span& span) {
+    const uint32_t moved = allocate(capacity_class(span.size) + 1);  // may reallocate pool_: indices only
+    std::copy_n(pool_.begin() + span.begin, span.size, pool_.begin() + moved);
+    release(span);
+    span.begin = moved;
+}
+
+void CornerLists::remove(uint32_t v, uint32_t corner) {
+    Span& span = spans_[v];
+    uint32_t* block = pool_.data() + span.begin;
+    *std::find(block, block + span.size, corner) = block[span.size - 1];
+    --span.size;
+}
+
+ReplayMesh::ReplayMesh(const QuantizedMesh& base) : positions_(base.positions), index_(base.positions.size()) {
     for (uint32_t v = 0; v < positions_.size(); ++v) index_.insert(pack(positions_[v]), v);
+    corners_.reserve(positions_.size(), 3 * base.faces.size());
+    for (size_t v = 0; v < positions_.size(); ++v) corners_.add_vertex();
     faces_.reserve(base.faces.size());
-    next_corner_.reserve(3 * base.faces.size());
     for (const Triangle& f : base.faces) add_face(f);
 }
 
 void ReplayMesh::reserve(size_t vertices, size_t faces) {
     positions_.reserve(vertices);
-    first_corner_.reserve(vertices);
+    corners_.reserve(vertices, 3 * faces);
     index_.reserve(vertices);
     faces_.reserve(faces);
-    next_corner_.reserve(3 * faces);
     undo_.reserve(vertices > positions_.size() ? vertices - positions_.size() : 0);
 }
 
 void ReplayMesh::add_face(const Triangle& f) {
     const uint32_t id = uint32_t(faces_.size());
     faces_.push_back(f);
-    next_corner_.resize(next_corner_.size() + 3);
-    for (uint32_t i = 0; i < 3; ++i) link(3 * id + i, f[i]);
-}
-
-void ReplayMesh::unlink(uint32_t corner, uint32_t v) {
-    uint32_t* at = &first_corner_[v];
-    while (*at != corner) at = &next_corner_[*at];
-    *at = next_corner_[corner];
+    for (uint32_t i = 0; i < 3; ++i) corners_.push(f[i], 3 * id + i);
 }
 
 void ReplayMesh::wedges(uint32_t v, std::vector<Wedge>& out) const {
@@ -44,7 +75,8 @@ void ReplayMesh::wedges(uint32_t v, std::vector<Wedge>& out) const {
         scratch_vertex_ = v;
     }
     out.clear();
-    for (uint32_t c = first_corner_[v]; c != kNil; c = next_corner_[c]) {
+    for (const uint32_t* it = corners_.begin(v); it != corners_.end(v); ++it) {
+        const uint32_t c = *it;
         const Triangle& t = faces_[c / 3];
         const uint32_t i = c % 3;
         out.push_back({t[(i + 2) % 3], t[(i + 1) % 3], c, false});
@@ -112,49 +144,91 @@ SplitError ReplayMesh::check(uint32_t s, uint32_t l, uint32_t r, const GridPoint
     return SplitError::none;
 }
 
+ReplayMesh::SplitIds ReplayMesh::resolve(const VSplit& split, SplitIds known) const {
+    if (known.s == kNil) known.s = find(split.s);
+    if (split.has_l && known.l == kNil) known.l = find(split.l);
+    if (split.has_r && known.r == kNil) known.r = find(split.r);
+    return known;
+}
+
 namespace {
 
-struct SplitIds {
-    uint32_t s, l, r;
-    SplitError error;
-};
-
-// The vertex ids of a split's s, l and r, or the error that unknown positions make.
-SplitIds resolve(const ReplayMesh& m, const VSplit& split) {
-    SplitIds ids{m.find(split.s), ReplayMesh::kNil, ReplayMesh::kNil, SplitError::none};
-    if (ids.s == ReplayMesh::kNil) ids.error = SplitError::s_not_vertex;
-    else if (split.has_l && (ids.l = m.find(split.l)) == ReplayMesh::kNil) ids.error = SplitError::l_not_neighbor;
-    else if (split.has_r && (ids.r = m.find(split.r)) == ReplayMesh::kNil) ids.error = SplitError::r_not_neighbor;
-    return ids;
+// The error of a split that names a position without a vertex, or none.
+SplitError unknown_position(const VSplit& split, uint32_t s, uint32_t l, uint32_t r) {
+    if (s == ReplayMesh::kNil) return SplitError::s_not_vertex;
+    if (split.has_l && l == ReplayMesh::kNil) return SplitError::l_not_neighbor;
+    if (split.has_r && r == ReplayMesh::kNil) return SplitError::r_not_neighbor;
+    return SplitError::none;
 }
 
 }  // namespace
 
 SplitError ReplayMesh::check(const VSplit& split) const {
-    const SplitIds ids = resolve(*this, split);
-    return ids.error != SplitError::none ? ids.error : check(ids.s, ids.l, ids.r, split.t);
+    const SplitIds ids = resolve(split, SplitIds{});
+    const SplitError e = unknown_position(split, ids.s, ids.l, ids.r);
+    return e != SplitError::none ? e : check(ids.s, ids.l, ids.r, split.t);
 }
 
-SplitError ReplayMesh::apply(const VSplit& split) {
-    const SplitIds ids = resolve(*this, split);
-    if (ids.error != SplitError::none) return ids.error;
-    const SplitError e = check(ids.s, ids.l, ids.r, split.t);
+SplitError ReplayMesh::apply(const VSplit& split) { return apply(split, SplitIds{}); }
+
+SplitError ReplayMesh::apply(const VSplit& split, SplitIds known) {
+    const SplitIds ids = resolve(split, known);
+    SplitError e = unknown_position(split, ids.s, ids.l, ids.r);
+    if (e == SplitError::none) e = check(ids.s, ids.l, ids.r, split.t);
     if (e == SplitError::none) apply(ids.s, ids.l, ids.r, split.t);
     return e;
 }
 
-void ReplayMesh::prefetch(const VSplit& split) const {
+size_t ReplayMesh::apply(const VSplit* splits, size_t n) {
+    // Consecutive splits touch unrelated memory, and each one's reads form a chain: hash slots,
+    // corner spans, blocks, faces. Each link is prefetched kStep splits before the next needs it.
+    // A position found stays that vertex, so ids resolved ahead are final; those not yet created
+    // by an earlier split stay kNil and are looked up again when applied.
+    // A mesh that fits in L2 (some 16k vertices) stays cached: prefetching would only cost.
+    const bool prefetch = positions_.size() + n > (size_t(1) << 14);
+    constexpr size_t kStep = 4, kRing = 16;  // an id lives from 3 * kStep ahead until applied
+    SplitIds ahead[kRing];
+    for (size_t k = 0; k < n; ++k) {
+        if (prefetch) {
+            if (k + 4 * kStep < n) prefetch_slots(splits[k + 4 * kStep]);
+            if (k + 3 * kStep < n) {
+                SplitIds& ids = ahead[(k + 3 * kStep) % kRing];
+                ids = resolve(splits[k + 3 * kStep], SplitIds{});
+                prefetch_star(ids, 1);
+            }
+            if (k + 2 * kStep < n) prefetch_star(ahead[(k + 2 * kStep) % kRing], 2);
+            if (k + kStep < n) prefetch_star(ahead[(k + kStep) % kRing], 3);
+        }
+        if (apply(splits[k], ahead[k % kRing]) != SplitError::none) return k;
+    }
+    return n;
+}
+
+void ReplayMesh::prefetch_slots(const VSplit& split) const {
     index_.prefetch(pack(split.s));
     if (split.has_l) index_.prefetch(pack(split.l));
     if (split.has_r) index_.prefetch(pack(split.r));
     index_.prefetch(pack(split.t));
 }
 
+void ReplayMesh::prefetch_star(SplitIds ids, int depth) const {
+    if (depth == 3) {
+        if (ids.s != kNil)
+            for (const uint32_t* c = corners_.begin(ids.s); c != corners_.end(ids.s); ++c) __builtin_prefetch(&faces_[*c / 3]);
+        return;
+    }
+    for (uint32_t v : {ids.s, ids.l, ids.r}) {
+        if (v == kNil) continue;
+        if (depth == 1) corners_.prefetch_span(v);
+        else corners_.prefetch_block(v);
+    }
+}
+
 void ReplayMesh::apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) {
     const uint32_t tv = uint32_t(positions_.size());
     positions_.push_back(t);
     index_.insert(pack(t), tv);
-    first_corner_.push_back(kNil);
+    corners_.add_vertex();
     wedges(s, scratch_);
     scratch_vertex_ = kNil;  // the faces are about to change
 
@@ -171,14 +245,10 @@ void ReplayMesh::apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) {
         w->kept = true;
         cur = w->b;
     }
-    first_corner_[s] = kNil;
+    corners_.clear(s);  // refilled in place from scratch_
     for (const Wedge& w : scratch_) {
-        if (w.kept) {
-            link(w.corner, s);
-        } else {
-            faces_[w.corner / 3][w.corner % 3] = tv;
-            link(w.corner, tv);
-        }
+        if (!w.kept) faces_[w.corner / 3][w.corner % 3] = tv;
+        corners_.push(w.kept ? s : tv, w.corner);
     }
     uint8_t added = 0;
     if (l != kNil) add_face({tv, s, l}), ++added;
@@ -193,20 +263,19 @@ void ReplayMesh::undo() {
     const uint32_t tv = uint32_t(positions_.size() - 1);
     // t's corners go back to s, except those of the faces the split added (the last ones).
     const uint32_t added_from = uint32_t(3 * (faces_.size() - u.added_faces));
-    for (uint32_t c = first_corner_[tv], next; c != kNil; c = next) {
-        next = next_corner_[c];  // read before link() overwrites it
+    for (uint32_t i = 0; i < corners_.size(tv); ++i) {
+        const uint32_t c = corners_.begin(tv)[i];  // re-read: a push to s may move the pool
         if (c >= added_from) continue;
         faces_[c / 3][c % 3] = u.s;
-        link(c, u.s);
+        corners_.push(u.s, c);
     }
     for (uint8_t i = 0; i < u.added_faces; ++i) {
         const uint32_t f = uint32_t(faces_.size() - 1);
         for (uint32_t c = 0; c < 3; ++c)
-            if (faces_[f][c] != tv) unlink(3 * f + c, faces_[f][c]);
+            if (faces_[f][c] != tv) corners_.remove(faces_[f][c], 3 * f + c);
         faces_.pop_back();
-        next_corner_.resize(next_corner_.size() - 3);
     }
-    first_corner_.pop_back();
+    corners_.pop_vertex();
     index_.erase(pack(positions_.back()));
     positions_.pop_back();
 }

@@ -10,6 +10,49 @@
 
 namespace pmtok {
 
+// The corners (3 * face + i) at each vertex, unordered, each vertex's in one block of a shared pool:
+// walking a star reads one block rather than chasing a linked list through memory. Blocks hold
+// max(8, bit_ceil(size)) corners at least; a full one moves to a block twice its size.
+class CornerLists {
+public:
+    void reserve(size_t vertices, size_t corners);
+    void add_vertex() { spans_.push_back({allocate(kMinLogCapacity), 0}); }
+    void pop_vertex();
+
+    uint32_t size(uint32_t v) const { return spans_[v].size; }
+    // Valid until the next push.
+    const uint32_t* begin(uint32_t v) const { return pool_.data() + spans_[v].begin; }
+    const uint32_t* end(uint32_t v) const { return begin(v) + size(v); }
+    void push(uint32_t v, uint32_t corner) {
+        Span& span = spans_[v];
+        // Full when its size is a power of two from the minimum capacity on (the capacity may be more).
+        if (span.size >= (uint32_t(1) << kMinLogCapacity) && (span.size & (span.size - 1)) == 0) grow(span);
+        pool_[span.begin + span.size++] = corner;
+    }
+    void remove(uint32_t v, uint32_t corner);  // moves the last corner into its place
+    void clear(uint32_t v) { spans_[v].size = 0; }
+
+    void prefetch_span(uint32_t v) const { __builtin_prefetch(&spans_[v]); }
+    void prefetch_block(uint32_t v) const {
+        __builtin_prefetch(begin(v));
+        __builtin_prefetch(end(v));  // where a push writes; also the block's second line, if any
+    }
+
+private:
+    static constexpr uint32_t kMinLogCapacity = 3;
+    struct Span {
+        uint32_t begin, size;
+    };
+    static uint32_t capacity_class(uint32_t size);  // log2 of the capacity a block of `size` has
+    uint32_t allocate(uint32_t log_capacity);
+    void grow(Span& span);  // moves a full block to one twice as big
+    void release(const Span& span) { free_[capacity_class(span.size)].push_back(span.begin); }
+
+    std::vector<Span> spans_;
+    std::vector<uint32_t> pool_;
+    std::vector<uint32_t> free_[32];  // released blocks by log2 capacity
+};
+
 class ReplayMesh {
 public:
     static constexpr uint32_t kNil = ~uint32_t(0);
@@ -40,8 +83,8 @@ public:
     void apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t);
     // Applies the split if check() accepts it; returns check()'s verdict.
     SplitError apply(const VSplit& split);
-    // A hint that `split` is applied soon: loads what its position lookups touch.
-    void prefetch(const VSplit& split) const;
+    // Applies splits[0, n) in order up to the first that check() refuses; returns how many it applied.
+    size_t apply(const VSplit* splits, size_t n);
     // Undoes the most recent split.
     void undo();
 
@@ -58,11 +101,17 @@ private:
     };
     void wedges(uint32_t v, std::vector<Wedge>& out) const;
     void add_face(const Triangle& f);
-    void link(uint32_t corner, uint32_t v) {
-        next_corner_[corner] = first_corner_[v];
-        first_corner_[v] = corner;
-    }
-    void unlink(uint32_t corner, uint32_t v);
+
+    struct SplitIds {  // the vertices at a split's s, l and r; kNil where unknown (or not named)
+        uint32_t s = kNil, l = kNil, r = kNil;
+    };
+    // `known` with its kNil ids looked up.
+    SplitIds resolve(const VSplit& split, SplitIds known) const;
+    SplitError apply(const VSplit& split, SplitIds known);
+    // Loads what applying a split will read: its hash slots, then (depth 1 to 3, by ids) its
+    // vertices' corner spans, their blocks, and s's faces.
+    void prefetch_slots(const VSplit& split) const;
+    void prefetch_star(SplitIds ids, int depth) const;
 
     struct Undo {
         uint32_t s;
@@ -71,9 +120,7 @@ private:
 
     std::vector<GridPoint> positions_;
     std::vector<Triangle> faces_;
-    // The corners at each vertex as a singly linked list (unordered): no allocation per vertex.
-    std::vector<uint32_t> first_corner_;  // per vertex
-    std::vector<uint32_t> next_corner_;   // per corner 3 * face + i
+    CornerLists corners_;
     FlatMap64<uint32_t> index_;
     std::vector<Undo> undo_;
     mutable std::vector<Wedge> scratch_;
