@@ -74,12 +74,13 @@ void ReplayMesh::wedges(uint32_t v, std::vector<Wedge>& out) const {
         }
         scratch_vertex_ = v;
     }
-    out.clear();
-    for (const uint32_t* it = corners_.begin(v); it != corners_.end(v); ++it) {
-        const uint32_t c = *it;
-        const Triangle& t = faces_[c / 3];
-        const uint32_t i = c % 3;
-        out.push_back({t[(i + 2) % 3], t[(i + 1) % 3], c, false});
+    static constexpr uint8_t kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};
+    out.resize(corners_.size(v));
+    const uint32_t* c = corners_.begin(v);
+    for (Wedge& w : out) {
+        const Triangle& t = faces_[*c / 3];
+        const uint32_t i = *c % 3;
+        w = {t[kPrev[i]], t[kNext[i]], *c++, false};
     }
 }
 
