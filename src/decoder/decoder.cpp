@@ -431,13 +431,21 @@ QuantizedMesh Decoder::mesh() const {
     return QuantizedMesh{s.vocab.bins, s.mesh.positions(), s.mesh.faces()};
 }
 
-ProgressiveMesh Decoder::progressive() const {
+namespace {
+
+// A decoder state's progressive mesh: copied from a live state, moved from one about to go.
+template <typename State>
+ProgressiveMesh progressive_of(State&& s) {
     ProgressiveMesh pm;
-    pm.base = state_->base;
-    pm.base.bins = state_->vocab.bins;
-    pm.splits = state_->splits;
+    pm.base = std::forward<State>(s).base;
+    pm.base.bins = s.vocab.bins;
+    pm.splits = std::forward<State>(s).splits;
     return pm;
 }
+
+}  // namespace
+
+ProgressiveMesh Decoder::progressive() const { return progressive_of(*state_); }
 
 bool Decoder::last_split_is_manifold() const {
     return state_->phase == Phase::start || state_->phase == Phase::base || state_->mesh.last_split_is_manifold();
@@ -472,8 +480,9 @@ ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab
     Decoder d(vocab, options);
     size_t i = 0;
     while (i < tokens.size() && d.phase() != Decoder::Phase::splits && d.feed(tokens[i]).ok()) ++i;
-    if (d.phase() == Decoder::Phase::splits && d.state_->bulk_splits(tokens, i)) return d.progressive();
-    return run(tokens, vocab, options, [](const Decoder&) { return false; }).progressive();
+    if (d.phase() != Decoder::Phase::splits || !d.state_->bulk_splits(tokens, i))
+        d = run(tokens, vocab, options, [](const Decoder&) { return false; });
+    return progressive_of(std::move(*d.state_));
 }
 
 QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t splits) {
