@@ -59,6 +59,8 @@ bool LodCursor::coarsen() {
 void LodCursor::seek(size_t k) {
     k = std::min(k, levels());
     while (level() > k) coarsen();
+    // All at once, which prefetches ahead; refine() then names a split apply() refused.
+    state_->mesh.apply(state_->pm.splits.data() + level(), k - level());
     while (level() < k) refine();
 }
 
