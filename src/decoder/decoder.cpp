@@ -289,12 +289,10 @@ struct Decoder::State {
 
     // ---- whole sequences -----------------------------------------------------------------------
 
-    // Applies whole vsplits from tokens[from] on, straight on the replay mesh, skipping the per-token
-    // bookkeeping masks need. Returns false at the first problem (the caller then replays token by
-    // token to name it); true when the sequence ended with <eos>. Accepts exactly what feed() does.
-    bool bulk_splits(const std::vector<Token>& tokens, size_t from) {
+    // Reads whole vsplits from tokens[from] on into `splits`, checking only the token syntax;
+    // true when they end with the last token, an <eos>.
+    bool parse_splits(const std::vector<Token>& tokens, size_t from) {
         const size_t n = tokens.size();
-        mesh.reserve(mesh.positions().size() + (n - from) / 10 + 1, mesh.faces().size() + (n - from) / 5 + 2);
         splits.reserve(splits.size() + (n - from) / 10 + 1);
         size_t i = from;
         auto point = [&](GridPoint& p) {
@@ -306,30 +304,30 @@ struct Decoder::State {
             i += 3;
             return true;
         };
-        auto neighbour = [&](GridPoint& p, bool& has, uint32_t& v) {
-            if (i < n && tokens[i] == vocab.nil) {
-                ++i, has = false, v = kNil;
-                return true;
-            }
-            has = true;
-            return point(p) && (v = mesh.find(p)) != kNil;
+        auto neighbour = [&](GridPoint& p, bool& has) {
+            has = !(i < n && tokens[i] == vocab.nil);
+            return has ? point(p) : (++i, true);
         };
-        while (i < n) {
-            if (tokens[i] == vocab.eos) {
-                if (i + 1 != n) return false;
-                phase = Phase::done;
-                position = n;
-                return true;
-            }
+        while (i < n && tokens[i] != vocab.eos) {
             VSplit v;
-            uint32_t sv, lv, rv;
-            if (!point(v.s) || (sv = mesh.find(v.s)) == kNil) return false;
-            if (!neighbour(v.l, v.has_l, lv) || !neighbour(v.r, v.has_r, rv) || !point(v.t)) return false;
-            if (mesh.check(sv, lv, rv, v.t) != SplitError::none) return false;
-            mesh.apply(sv, lv, rv, v.t);
+            if (!point(v.s) || !neighbour(v.l, v.has_l) || !neighbour(v.r, v.has_r) || !point(v.t)) return false;
             splits.push_back(v);
         }
-        return false;
+        return i + 1 == n;
+    }
+
+    // Applies whole vsplits from tokens[from] on, straight on the replay mesh, skipping the per-token
+    // bookkeeping masks need. Returns false at the first problem (the caller then replays token by
+    // token to name it); true when the sequence ended with <eos>. Accepts exactly what feed() does.
+    bool bulk_splits(const std::vector<Token>& tokens, size_t from) {
+        const size_t first = splits.size();
+        if (!parse_splits(tokens, from)) return false;
+        const size_t count = splits.size() - first;
+        mesh.reserve(mesh.positions().size() + count, mesh.faces().size() + 2 * count);
+        if (mesh.apply(splits.data() + first, count) != count) return false;
+        phase = Phase::done;
+        position = tokens.size();
+        return true;
     }
 
     // ---- the mask ----------------------------------------------------------------------------
@@ -433,13 +431,21 @@ QuantizedMesh Decoder::mesh() const {
     return QuantizedMesh{s.vocab.bins, s.mesh.positions(), s.mesh.faces()};
 }
 
-ProgressiveMesh Decoder::progressive() const {
+namespace {
+
+// A decoder state's progressive mesh: copied from a live state, moved from one about to go.
+template <typename State>
+ProgressiveMesh progressive_of(State&& s) {
     ProgressiveMesh pm;
-    pm.base = state_->base;
-    pm.base.bins = state_->vocab.bins;
-    pm.splits = state_->splits;
+    pm.base = std::forward<State>(s).base;
+    pm.base.bins = s.vocab.bins;
+    pm.splits = std::forward<State>(s).splits;
     return pm;
 }
+
+}  // namespace
+
+ProgressiveMesh Decoder::progressive() const { return progressive_of(*state_); }
 
 bool Decoder::last_split_is_manifold() const {
     return state_->phase == Phase::start || state_->phase == Phase::base || state_->mesh.last_split_is_manifold();
@@ -474,8 +480,9 @@ ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab
     Decoder d(vocab, options);
     size_t i = 0;
     while (i < tokens.size() && d.phase() != Decoder::Phase::splits && d.feed(tokens[i]).ok()) ++i;
-    if (d.phase() == Decoder::Phase::splits && d.state_->bulk_splits(tokens, i)) return d.progressive();
-    return run(tokens, vocab, options, [](const Decoder&) { return false; }).progressive();
+    if (d.phase() != Decoder::Phase::splits || !d.state_->bulk_splits(tokens, i))
+        d = run(tokens, vocab, options, [](const Decoder&) { return false; });
+    return progressive_of(std::move(*d.state_));
 }
 
 QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t splits) {

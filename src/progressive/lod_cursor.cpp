@@ -44,11 +44,9 @@ bool LodCursor::refine() {
     const size_t k = level();
     if (k >= levels()) return false;
     const VSplit& v = state_->pm.splits[k];
-    ReplayMesh& m = state_->mesh;
-    const SplitError e = m.check(v);
+    const SplitError e = state_->mesh.apply(v);
     if (e != SplitError::none)
         throw Error(ErrorKind::invalid_sequence, "split " + std::to_string(k) + " is invalid: " + to_string(e));
-    m.apply(m.find(v.s), v.has_l ? m.find(v.l) : ReplayMesh::kNil, v.has_r ? m.find(v.r) : ReplayMesh::kNil, v.t);
     return true;
 }
 
@@ -61,6 +59,8 @@ bool LodCursor::coarsen() {
 void LodCursor::seek(size_t k) {
     k = std::min(k, levels());
     while (level() > k) coarsen();
+    // All at once, which prefetches ahead; refine() then names a split apply() refused.
+    state_->mesh.apply(state_->pm.splits.data() + level(), k - level());
     while (level() < k) refine();
 }
 
