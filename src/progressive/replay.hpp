@@ -7,6 +7,7 @@
 
 #include "pmtok/progressive.hpp"
 #include "util/flat_map.hpp"
+#include "util/huge_pages.hpp"
 
 namespace pmtok {
 
@@ -49,7 +50,7 @@ private:
     void release(const Span& span) { free_[capacity_class(span.size)].push_back(span.begin); }
 
     std::vector<Span> spans_;
-    std::vector<uint32_t> pool_;
+    HugeVector<uint32_t> pool_;
     std::vector<uint32_t> free_[32];  // released blocks by log2 capacity
 };
 

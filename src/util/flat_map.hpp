@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pmtok/types.hpp"
+#include "util/huge_pages.hpp"
 
 namespace pmtok {
 
@@ -84,7 +85,7 @@ private:
         return size_t(key) & mask_;
     }
     void rehash(size_t capacity) {
-        std::vector<std::pair<uint64_t, V>> old(capacity, {kEmpty, V{}});
+        HugeVector<std::pair<uint64_t, V>> old(capacity, {kEmpty, V{}});
         old.swap(slots_);
         mask_ = capacity - 1;
         size_ = 0;
@@ -92,7 +93,7 @@ private:
             if (slot.first != kEmpty) insert(slot.first, slot.second);
     }
 
-    std::vector<std::pair<uint64_t, V>> slots_;
+    HugeVector<std::pair<uint64_t, V>> slots_;
     size_t mask_ = 0;
     size_t size_ = 0;
 };

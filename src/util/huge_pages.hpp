@@ -1,6 +1,7 @@
 // A std::allocator that asks Linux for transparent huge pages on large blocks. The simplifier and
 // the replay mesh visit big arrays in random order; with 4 KiB pages nearly every visit to a
-// million-face mesh also misses the TLB, and first touches fault page by page.
+// million-face mesh also misses the TLB (dearer still in a VM, where a miss walks two page tables),
+// and first touches fault page by page.
 #pragma once
 
 #include <new>
@@ -16,7 +17,7 @@ struct HugePageAllocator {
     using value_type = T;
     static constexpr size_t kHuge = size_t(2) << 20;
     static constexpr size_t kWorth = size_t(16) << 20;  // below this, zeroing whole huge pages costs more
-    static constexpr size_t small_alignment = alignof(T) > sizeof(void*) ? alignof(T) : sizeof(void*);
+    static constexpr bool over_aligned = alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__;
 
     HugePageAllocator() = default;
     template <typename U>
@@ -24,7 +25,8 @@ struct HugePageAllocator {
 
     T* allocate(size_t n) {
         const size_t bytes = n * sizeof(T);
-        if (bytes < kWorth) return static_cast<T*>(::operator new(bytes, std::align_val_t(small_alignment)));
+        if (bytes < kWorth) return static_cast<T*>(over_aligned ? ::operator new(bytes, std::align_val_t(alignof(T)))
+                                                                : ::operator new(bytes));
         const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
         void* p = ::operator new(rounded, std::align_val_t(kHuge));
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -33,7 +35,12 @@ struct HugePageAllocator {
         return static_cast<T*>(p);
     }
     void deallocate(T* p, size_t n) {
-        ::operator delete(p, std::align_val_t(n * sizeof(T) < kWorth ? small_alignment : kHuge));
+        if (n * sizeof(T) >= kWorth)
+            ::operator delete(p, std::align_val_t(kHuge));
+        else if (over_aligned)
+            ::operator delete(p, std::align_val_t(alignof(T)));
+        else
+            ::operator delete(p);
     }
     template <typename U>
     bool operator==(const HugePageAllocator<U>&) const { return true; }
