@@ -72,9 +72,9 @@ struct CornerMesh {
     }
 };
 
-// Builds the corner table of `mesh`, checking every precondition of simplify() on the way (the
-// same checks, in the same order and words, as build_surface_mesh). Edge ids are given in order of
-// first use in face order, as build_surface_mesh gives them, so ties in the queue break the same way.
+// Builds the corner table of `mesh`, checking every precondition of simplify() on the way. Edge ids
+// are given in order of first use in face order (docs/format.md), which is also how a Surface_mesh
+// numbers them when the faces are added in that order; build_surface_mesh relies on it.
 // Throws pmtok::Error(invalid_argument) when the faces are not an oriented manifold.
 CornerMesh build_corner_mesh(const QuantizedMesh& mesh);
 

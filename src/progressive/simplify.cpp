@@ -12,7 +12,8 @@ Engine engine_from_string(const std::string& name) {
 }
 
 ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine, SimplifyReport* report) {
-    // Both engines build their Surface_mesh with build_surface_mesh, which checks the preconditions.
+    // Both engines start from build_corner_mesh (the cgal engine through build_surface_mesh), which
+    // checks the preconditions.
     SimplifyReport local;
     SimplifyReport& r = report ? *report : local;
     r = SimplifyReport{};

@@ -31,8 +31,8 @@ public:
     explicit FastSimplifier(const QuantizedMesh& mesh) : m_(build_corner_mesh(mesh)), queue_(m_.edges()) {
         vertices_.resize(mesh.positions.size());
         for (size_t v = 0; v < vertices_.size(); ++v) vertices_[v].p = mesh.positions[v];
-        // Summed in the order build_surface_mesh's faces and halfedges come, so the floating-point
-        // sums (and hence every tie) are the ones CGAL's policies see.
+        // Summed face by face, corner by corner, as CGAL's policies sum them on a Surface_mesh built
+        // in that order: the floating-point sums (and hence every tie) are the same.
         for (uint32_t c0 = 0; c0 < m_.corners.size(); c0 += 3) {
             const uint32_t a = vertex(c0), b = vertex(c0 + 1), c = vertex(c0 + 2);
             const Quadric q = face_quadric(pos(b), pos(c), pos(a));

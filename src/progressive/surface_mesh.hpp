@@ -1,4 +1,4 @@
-// The CGAL Surface_mesh both simplification engines work on, and conversions to and from it.
+// The CGAL Surface_mesh the cgal engine works on, and conversions to and from it.
 #pragma once
 
 #include <CGAL/Simple_cartesian.h>
