@@ -147,6 +147,13 @@ TEST_F(Dataset, ResumeAfterACrashGivesTheSameBytes) {
     DatasetOptions other = options();
     other.bins = 256;
     EXPECT_THROW(build_dataset(inputs, (root / "resumed").string(), other), Error);
+    // So is a run made by another pmtok version, whose sequences may differ.
+    const fs::path run = root / "resumed" / "run.json";
+    Json identity = Json::parse(std::ifstream(run));
+    ASSERT_EQ(identity["pmtok"], PMTOK_VERSION);
+    identity["pmtok"] = "0.1.0";
+    std::ofstream(run) << identity.dump(2) << "\n";
+    EXPECT_THROW(build_dataset(inputs, (root / "resumed").string(), options()), Error);
 }
 
 TEST_F(Dataset, AugmentedVariantsAreReproducibleAndVariantZeroIsTheOriginal) {

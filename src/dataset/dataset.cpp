@@ -161,6 +161,7 @@ Json run_identity(const std::vector<std::string>& inputs, const DatasetOptions& 
     Json j;
     j["format"] = "pmtok.dataset";
     j["version"] = 1;
+    j["pmtok"] = PMTOK_VERSION;  // the sequences may change between versions (docs/format.md)
     j["inputs"] = inputs.size();
     j["inputs_hash"] = hex(h);
     j["bins"] = o.bins;
