@@ -48,27 +48,17 @@ struct CornerMesh {
         return true;
     }
 
-    // f(neighbour, edge id) for every edge at v (a border vertex has one more edge than faces);
-    // returns whether v is on the border.
+    // f(neighbour, edge id) for every edge at v (a border vertex has one more edge than faces: the
+    // one after the fan's last face); returns whether v is on the border.
     template <typename F>
     bool for_each_edge(uint32_t v, F&& f) const {
-        const uint32_t first = corner_of[v];
-        for (uint32_t c = first;;) {
+        uint32_t last = kNone;
+        const bool border = for_each_corner(v, [&](uint32_t c) {
             f(corners[next(c)].vertex, corners[c].edge);
-            const uint32_t p = prev(c);
-            c = corners[p].opposite;
-            if (c == first) return false;
-            if (c == kNone) {
-                f(corners[p].vertex, corners[p].edge);
-                break;
-            }
-        }
-        for (uint32_t o = corners[first].opposite; o != kNone;) {
-            const uint32_t c = next(o);
-            f(corners[next(c)].vertex, corners[c].edge);
-            o = corners[c].opposite;
-        }
-        return true;
+            if (corners[prev(c)].opposite == kNone) last = prev(c);
+        });
+        if (border) f(corners[last].vertex, corners[last].edge);
+        return border;
     }
 };
 
