@@ -67,7 +67,7 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
     // Each border vertex starts exactly one border halfedge in a manifold (the twin of a lone corner).
     {
         std::vector<uint8_t> border_starts(nv, 0);
-        for (uint32_t c = 0; c < 3 * nf; ++c) {
+        for (uint32_t c = 0; c < nc; ++c) {
             if (m.corners[c].opposite != CornerMesh::kNone) continue;
             if (border_starts[m.corners[CornerMesh::next(c)].vertex]++)
                 not_manifold("a vertex where two boundaries meet (bow-tie)");
@@ -81,20 +81,6 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
         if (met != start[v + 1] - start[v]) not_manifold("the faces around a vertex form more than one fan");
     }
     return m;
-}
-
-QuantizedMesh extract_mesh(const CornerMesh& m, const std::vector<GridPoint>& grid) {
-    QuantizedMesh out;
-    out.bins = m.bins;
-    std::vector<uint32_t> id(m.corner_of.size(), CornerMesh::kNone);
-    for (uint32_t v = 0; v < m.corner_of.size(); ++v) {
-        if (m.corner_of[v] == CornerMesh::kNone) continue;
-        id[v] = uint32_t(out.positions.size());
-        out.positions.push_back(grid[v]);
-    }
-    for (size_t c = 0; c < m.corners.size(); c += 3)
-        if (m.corners[c].vertex != CornerMesh::kNone) out.faces.push_back({id[m.corners[c].vertex], id[m.corners[c + 1].vertex], id[m.corners[c + 2].vertex]});
-    return out;
 }
 
 }  // namespace pmtok

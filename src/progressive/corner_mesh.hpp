@@ -68,7 +68,21 @@ struct CornerMesh {
 // Throws pmtok::Error(invalid_argument) when the faces are not an oriented manifold.
 CornerMesh build_corner_mesh(const QuantizedMesh& mesh);
 
-// The live vertices and faces, compacted; vertex v's position is grid[v].
-QuantizedMesh extract_mesh(const CornerMesh& m, const std::vector<GridPoint>& grid);
+// The live vertices and faces, compacted; position(v) gives vertex v's grid point.
+template <typename Position>
+QuantizedMesh extract_mesh(const CornerMesh& m, Position&& position) {
+    QuantizedMesh out;
+    out.bins = m.bins;
+    std::vector<uint32_t> id(m.corner_of.size(), CornerMesh::kNone);
+    for (uint32_t v = 0; v < m.corner_of.size(); ++v) {
+        if (m.corner_of[v] == CornerMesh::kNone) continue;
+        id[v] = uint32_t(out.positions.size());
+        out.positions.push_back(position(v));
+    }
+    for (size_t c = 0; c < m.corners.size(); c += 3)
+        if (m.corners[c].vertex != CornerMesh::kNone)
+            out.faces.push_back({id[m.corners[c].vertex], id[m.corners[c + 1].vertex], id[m.corners[c + 2].vertex]});
+    return out;
+}
 
 }  // namespace pmtok

@@ -67,9 +67,7 @@ public:
         }
         report.collapses = collapses.size();
         ProgressiveMesh pm;
-        std::vector<GridPoint> grid(vertices_.size());
-        for (size_t v = 0; v < grid.size(); ++v) grid[v] = vertices_[v].p;
-        pm.base = extract_mesh(m_, grid);
+        pm.base = extract_mesh(m_, [&](uint32_t v) { return pos(v); });
         std::reverse(collapses.begin(), collapses.end());  // in place: no second copy at the peak
         pm.splits = std::move(collapses);
         return pm;
