@@ -33,6 +33,17 @@ using pmtok::Vec3;
 
 namespace {
 
+// Reads path; a failure to read is a test failure (false), not a crash of the test.
+bool read_or_fail(const std::string& path, Mesh& m, ReadReport& report) {
+    try {
+        m = pmtok::read_mesh(path, &report);
+        return true;
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << path << ": " << e.what();
+        return false;
+    }
+}
+
 // ---- fixtures ------------------------------------------------------------------------------------
 
 class TempDir {
@@ -469,12 +480,7 @@ TEST(IoRead, SameBoxInEveryFormatReadsAsTheSameTriangles) {
         const std::string path = tmp.write(c.name, c.bytes);
         ReadReport report;
         Mesh m;
-        try {
-            m = pmtok::read_mesh(path, &report);
-        } catch (const std::exception& e) {
-            ADD_FAILURE() << e.what();
-            continue;
-        }
+        if (!read_or_fail(path, m, report)) continue;
         EXPECT_EQ(report.format, pmtok::format_from_path(path));
         EXPECT_EQ(report.polygons_triangulated, c.polygons);
         EXPECT_EQ(report.skipped_elements, 0u);
@@ -1017,12 +1023,7 @@ TEST(IoCorpus, KnownFilesReadCorrectly) {
         SCOPED_TRACE(e.file);
         ReadReport r;
         Mesh m;
-        try {
-            m = pmtok::read_mesh(path, &r);
-        } catch (const std::exception& ex) {
-            ADD_FAILURE() << ex.what();
-            continue;
-        }
+        if (!read_or_fail(path, m, r)) continue;
         EXPECT_EQ(m.positions.size(), e.positions);
         EXPECT_EQ(m.faces.size(), e.faces);
         EXPECT_EQ(r.polygons_triangulated, e.polygons);
