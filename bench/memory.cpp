@@ -1,7 +1,8 @@
 // pmtok_bench_memory: peak memory of encoding one large generated mesh (simplify + serialize from
 // the prepared QuantizedMesh), in bytes per face. Two independent measures:
-//   heap  — every operator new / delete of the process is counted (malloc_usable_size), the peak of
-//           live bytes during the encode minus the live bytes before it;
+//   heap  — every operator new / delete of the process is counted (malloc_usable_size), and so are
+//           the blocks pmtok maps itself (as mapped, in 2 MiB units): the peak of live bytes during
+//           the encode minus the live bytes before it;
 //   rss   — VmHWM after resetting it (/proc/self/clear_refs "5") right before the encode, minus
 //           VmRSS at that moment (after malloc_trim), as the kernel sees it.
 // Usage: pmtok_bench_memory [--mesh=ico8|torus1M|ico6|torus100k] [--engine=fast|cgal] [--bins=N]
@@ -21,6 +22,7 @@
 #include "pmtok/prepare.hpp"
 #include "pmtok/progressive.hpp"
 #include "pmtok/tokens.hpp"
+#include "src/util/huge_pages.hpp"
 #include "tests/generators.hpp"
 
 namespace {
@@ -29,27 +31,30 @@ using LL = long long;
 
 std::atomic<LL> g_live{0}, g_peak{0};
 
-void* counted_alloc(std::size_t n) {
-    void* p = std::malloc(n ? n : 1);
-    if (!p) throw std::bad_alloc();
-    const long long now = g_live.fetch_add(LL(malloc_usable_size(p))) + LL(malloc_usable_size(p));
+void count(long long delta) {
+    const long long now = g_live.fetch_add(delta) + delta;
     long long peak = g_peak.load();
     while (now > peak && !g_peak.compare_exchange_weak(peak, now)) {
     }
+}
+// pmtok maps its large working arrays itself (src/util/huge_pages.hpp), outside operator new.
+void count_large_block(std::ptrdiff_t delta) { count(delta); }
+
+void* counted_alloc(std::size_t n) {
+    void* p = std::malloc(n ? n : 1);
+    if (!p) throw std::bad_alloc();
+    count(LL(malloc_usable_size(p)));
     return p;
 }
 void counted_free(void* p) {
     if (!p) return;
-    g_live.fetch_sub(LL(malloc_usable_size(p)));
+    count(-LL(malloc_usable_size(p)));
     std::free(p);
 }
 void* counted_aligned(std::size_t n, std::align_val_t a) {
     void* p = nullptr;
     if (posix_memalign(&p, std::max(sizeof(void*), std::size_t(a)), n ? n : 1) != 0) throw std::bad_alloc();
-    const long long now = g_live.fetch_add(LL(malloc_usable_size(p))) + LL(malloc_usable_size(p));
-    long long peak = g_peak.load();
-    while (now > peak && !g_peak.compare_exchange_weak(peak, now)) {
-    }
+    count(LL(malloc_usable_size(p)));
     return p;
 }
 
@@ -105,6 +110,7 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
 
 int main(int argc, char** argv) {
+    pmtok::large_block::set_observer(count_large_block);
     std::string mesh_name = "ico8", engine_name = "fast";
     uint32_t bins = 4096;
     for (int i = 1; i < argc; ++i) {

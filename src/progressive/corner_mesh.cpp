@@ -25,7 +25,7 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
             if (!seen.insert(pack(p), 1).second) not_manifold("two vertices share a position");
     }
     m.corners.assign(nc, {CornerMesh::kNone, CornerMesh::kNone, CornerMesh::kNone});
-    std::vector<uint32_t> start(nv + 1, 0);  // corners leaving v: leaving[start[v] .. start[v + 1])
+    HugeVector<uint32_t> start(nv + 1, 0);  // corners leaving v: leaving[start[v] .. start[v + 1])
     for (size_t f = 0; f < nf; ++f) {
         const Triangle& t = mesh.faces[f];
         for (uint32_t v : t)
@@ -37,9 +37,9 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
     struct Leaving {
         uint32_t to, corner;
     };
-    std::vector<Leaving> leaving(nc);  // the target next to the corner: a scan reads one array
+    HugeVector<Leaving> leaving(nc);  // the target next to the corner: a scan reads one array
     {
-        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        HugeVector<uint32_t> fill(start.begin(), start.end() - 1);
         for (uint32_t c = 0; c < nc; ++c)
             leaving[fill[m.corners[c].vertex]++] = {m.corners[CornerMesh::next(c)].vertex, c};
     }
@@ -66,7 +66,7 @@ CornerMesh build_corner_mesh(const QuantizedMesh& mesh) {
     }
     // Each border vertex starts exactly one border halfedge in a manifold (the twin of a lone corner).
     {
-        std::vector<uint8_t> border_starts(nv, 0);
+        HugeVector<uint8_t> border_starts(nv, 0);
         for (uint32_t c = 0; c < nc; ++c) {
             if (m.corners[c].opposite != CornerMesh::kNone) continue;
             if (border_starts[m.corners[CornerMesh::next(c)].vertex]++)

@@ -73,7 +73,7 @@ template <typename Position>
 QuantizedMesh extract_mesh(const CornerMesh& m, Position&& position) {
     QuantizedMesh out;
     out.bins = m.bins;
-    std::vector<uint32_t> id(m.corner_of.size(), CornerMesh::kNone);
+    HugeVector<uint32_t> id(m.corner_of.size(), CornerMesh::kNone);
     for (uint32_t v = 0; v < m.corner_of.size(); ++v) {
         if (m.corner_of[v] == CornerMesh::kNone) continue;
         id[v] = uint32_t(out.positions.size());

@@ -49,6 +49,9 @@ public:
 
     ProgressiveMesh run(SimplifyReport& report) {
         std::vector<VSplit> collapses;
+        // Each collapse removes a vertex. Reserving once avoids regrowing (and first-touching) the
+        // array log2(n) times.
+        collapses.reserve(vertices_.size());
         // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
             const Edge edge = orient(queue_.pop());

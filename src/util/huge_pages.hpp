@@ -1,22 +1,35 @@
-// A std::allocator that asks Linux for transparent huge pages on large blocks. The simplifier and
-// the replay mesh visit big arrays in random order; with 4 KiB pages nearly every visit to a
-// million-face mesh also misses the TLB (dearer still in a VM, where a miss walks two page tables),
-// and first touches fault page by page.
+// A std::allocator for the big working arrays of the simplifier and the replay mesh. Blocks of
+// 1 MiB or more are mapped directly, in whole 2 MiB units, with transparent huge pages asked for:
+//  - these arrays are visited in random order, and with 4 KiB pages nearly every visit to a
+//    million-face mesh also misses the TLB (dearer still in a VM, where a miss walks two page tables);
+//  - a first touch of a 4 KiB page faults, and in a VM a fault can cost over 10 µs (measured here:
+//    14 µs per 4 KiB page, 0.2 µs per 4 KiB of a huge page). Through malloc, whether an encode
+//    pays those faults depended on what the process had allocated before (glibc's dynamic mmap
+//    and trim thresholds), which moved the same encode's time by up to 2×.
+// Smaller blocks go to operator new as usual.
 #pragma once
 
+#include <cstddef>
 #include <new>
 #include <vector>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace pmtok {
+
+namespace large_block {
+constexpr size_t kMinBytes = size_t(1) << 20;  // below this, operator new
+// A block of at least `bytes` (>= kMinBytes), 2 MiB aligned; throws std::bad_alloc.
+void* allocate(size_t bytes);
+void deallocate(void* p, size_t bytes);
+// Bytes currently mapped by allocate(), rounded as mapped. For memory measurements.
+size_t live_bytes();
+// Called with +bytes / -bytes on every map / unmap (one observer per process; nullptr to remove).
+// For memory probes that also count operator new.
+void set_observer(void (*observer)(std::ptrdiff_t delta));
+}  // namespace large_block
 
 template <typename T>
 struct HugePageAllocator {
     using value_type = T;
-    static constexpr size_t kHuge = size_t(2) << 20;
-    static constexpr size_t kWorth = size_t(16) << 20;  // below this, zeroing whole huge pages costs more
     static constexpr bool over_aligned = alignof(T) > __STDCPP_DEFAULT_NEW_ALIGNMENT__;
 
     HugePageAllocator() = default;
@@ -25,18 +38,14 @@ struct HugePageAllocator {
 
     T* allocate(size_t n) {
         const size_t bytes = n * sizeof(T);
-        if (bytes < kWorth) return static_cast<T*>(over_aligned ? ::operator new(bytes, std::align_val_t(alignof(T)))
-                                                                : ::operator new(bytes));
-        const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-        void* p = ::operator new(rounded, std::align_val_t(kHuge));
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure just means small pages
-#endif
-        return static_cast<T*>(p);
+        if (bytes >= large_block::kMinBytes) return static_cast<T*>(large_block::allocate(bytes));
+        return static_cast<T*>(over_aligned ? ::operator new(bytes, std::align_val_t(alignof(T)))
+                                            : ::operator new(bytes));
     }
     void deallocate(T* p, size_t n) {
-        if (n * sizeof(T) >= kWorth)
-            ::operator delete(p, std::align_val_t(kHuge));
+        const size_t bytes = n * sizeof(T);
+        if (bytes >= large_block::kMinBytes)
+            large_block::deallocate(p, bytes);
         else if (over_aligned)
             ::operator delete(p, std::align_val_t(alignof(T)));
         else

@@ -1,0 +1,78 @@
+// The allocator behind the engines' large working arrays (src/util/huge_pages.hpp).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <new>
+
+#include "util/huge_pages.hpp"
+
+namespace pmtok {
+namespace {
+
+constexpr size_t kTwoMiB = size_t(2) << 20;
+
+std::ptrdiff_t g_observed = 0;
+size_t g_calls = 0;
+void observe(std::ptrdiff_t delta) { g_observed += delta, ++g_calls; }
+
+TEST(LargeBlock, SmallBlocksStayWithOperatorNew) {
+    const size_t before = large_block::live_bytes();
+    HugeVector<uint8_t> v(large_block::kMinBytes - 1, 7);
+    EXPECT_EQ(large_block::live_bytes(), before);
+    EXPECT_EQ(v.back(), 7);
+}
+
+TEST(LargeBlock, LargeBlocksAreWhole2MiBUnitsAndAligned) {
+    const size_t before = large_block::live_bytes();
+    {
+        HugeVector<uint32_t> v(large_block::kMinBytes / sizeof(uint32_t), 0);  // exactly the threshold
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(v.data()) % kTwoMiB, 0u);
+        EXPECT_EQ(large_block::live_bytes() - before, kTwoMiB);
+        HugeVector<uint64_t> w(kTwoMiB / sizeof(uint64_t) + 1, 0);  // one element over 2 MiB: two units
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(w.data()) % kTwoMiB, 0u);
+        EXPECT_EQ(large_block::live_bytes() - before, 3 * kTwoMiB);
+        w.back() = 42;  // the whole block is writable
+        EXPECT_EQ(w.back(), 42u);
+    }
+    EXPECT_EQ(large_block::live_bytes(), before);
+}
+
+TEST(LargeBlock, GrowingAcrossTheThresholdKeepsTheContents) {
+    const size_t before = large_block::live_bytes();
+    {
+        HugeVector<uint32_t> v;
+        for (uint32_t i = 0; i < 3'000'000; ++i) v.push_back(i * 2654435761u);
+        HugeVector<uint32_t> copy = v;
+        for (uint32_t i = 0; i < 3'000'000; ++i) ASSERT_EQ(copy[i], i * 2654435761u) << i;
+        HugeVector<uint32_t> moved = std::move(copy);
+        EXPECT_EQ(moved, v);
+        EXPECT_GT(large_block::live_bytes(), before);
+    }
+    EXPECT_EQ(large_block::live_bytes(), before);
+}
+
+TEST(LargeBlock, AnImpossibleBlockThrowsBadAlloc) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer aborts on an impossible allocation instead of throwing";
+#endif
+    const size_t before = large_block::live_bytes();
+    EXPECT_THROW(large_block::allocate(size_t(1) << 60), std::bad_alloc);
+    EXPECT_EQ(large_block::live_bytes(), before);
+}
+
+TEST(LargeBlock, TheObserverSeesEveryMapAndUnmap) {
+    g_observed = 0, g_calls = 0;
+    large_block::set_observer(observe);
+    {
+        HugeVector<char> a(5 << 20), b(1 << 20);
+        EXPECT_EQ(g_observed, std::ptrdiff_t(3 * kTwoMiB + kTwoMiB));
+    }
+    large_block::set_observer(nullptr);
+    EXPECT_EQ(g_observed, 0);
+    EXPECT_EQ(g_calls, 4u);
+    HugeVector<char> c(5 << 20);  // no observer any more
+    EXPECT_EQ(g_calls, 4u);
+}
+
+}  // namespace
+}  // namespace pmtok
