@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <new>
+#include <vector>
 
 #include "util/huge_pages.hpp"
 
@@ -23,6 +24,7 @@ TEST(LargeBlock, SmallBlocksStayWithOperatorNew) {
 }
 
 TEST(LargeBlock, LargeBlocksAreWhole2MiBUnitsAndAligned) {
+    large_block::release_spares();  // so that every block below is freshly mapped at its own size
     const size_t before = large_block::live_bytes();
     {
         HugeVector<uint32_t> v(large_block::kMinBytes / sizeof(uint32_t), 0);  // exactly the threshold
@@ -60,7 +62,39 @@ TEST(LargeBlock, AnImpossibleBlockThrowsBadAlloc) {
     EXPECT_EQ(large_block::live_bytes(), before);
 }
 
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+TEST(LargeBlock, FreedBlocksAreReusedWithinTheSpareBudget) {
+    large_block::release_spares();
+    EXPECT_EQ(large_block::spare_bytes(), 0u);
+    void* a = large_block::allocate(5 << 20);  // 6 MiB mapped
+    large_block::deallocate(a, 5 << 20);
+    EXPECT_EQ(large_block::spare_bytes(), 3 * kTwoMiB);
+    void* b = large_block::allocate(1 << 20);  // 2 MiB: the spare would waste more than half, so fresh
+    EXPECT_NE(b, a);
+    const size_t before = large_block::live_bytes();
+    void* c = large_block::allocate((4 << 20) + 1);  // 6 MiB: the spare
+    EXPECT_EQ(c, a);
+    EXPECT_EQ(large_block::live_bytes() - before, 3 * kTwoMiB);
+    EXPECT_EQ(large_block::spare_bytes(), 0u);
+    large_block::deallocate(b, 1 << 20);
+    large_block::deallocate(c, (4 << 20) + 1);
+    EXPECT_EQ(large_block::spare_bytes(), 4 * kTwoMiB);
+
+    // Never more than the budget: the oldest spares are unmapped first; a block above it is not kept.
+    std::vector<void*> many;
+    for (size_t i = 0; i < large_block::kSpareBytes / kTwoMiB + 4; ++i) many.push_back(large_block::allocate(kTwoMiB));
+    void* huge = large_block::allocate(large_block::kSpareBytes + 1);
+    for (void* p : many) large_block::deallocate(p, kTwoMiB);
+    EXPECT_EQ(large_block::spare_bytes(), large_block::kSpareBytes);
+    large_block::deallocate(huge, large_block::kSpareBytes + 1);
+    EXPECT_EQ(large_block::spare_bytes(), large_block::kSpareBytes);
+    large_block::release_spares();
+    EXPECT_EQ(large_block::spare_bytes(), 0u);
+}
+#endif
+
 TEST(LargeBlock, TheObserverSeesEveryMapAndUnmap) {
+    large_block::release_spares();
     g_observed = 0, g_calls = 0;
     large_block::set_observer(observe);
     {

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <mutex>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -26,8 +27,27 @@ void account(std::ptrdiff_t delta) {
 // AddressSanitizer cannot see overruns of blocks mapped behind its back: such builds take the
 // portable path, which allocates exactly `bytes`.
 #if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
-void* allocate(size_t bytes) {
-    const size_t size = rounded(bytes);
+namespace {
+
+struct Block {
+    void* p;
+    size_t size;  // as mapped
+};
+
+// Every mapped block, and the freed ones kept for reuse (spares). Reusing a spare touches warm
+// pages instead of faulting in fresh huge pages, which the kernel must zero: about 5 % of a
+// 100k-face encode here. A few dozen blocks are live at most, so lists do.
+struct Blocks {
+    std::mutex mutex;
+    std::vector<Block> in_use, spare;
+    size_t spare_bytes = 0;
+};
+Blocks& blocks() {
+    static Blocks* b = new Blocks;  // never destroyed: vectors may be freed during static destruction
+    return *b;
+}
+
+void* map_block(size_t size) {
     // Over-map by one huge page, then cut the ends off so that the block starts on a 2 MiB boundary
     // (the kernel backs only aligned 2 MiB ranges with huge pages).
     void* raw = mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -38,15 +58,81 @@ void* allocate(size_t bytes) {
 #if defined(MADV_HUGEPAGE)
     madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);  // advice only: may be ignored
 #endif
-    account(std::ptrdiff_t(size));
     return reinterpret_cast<void*>(aligned);
 }
 
-void deallocate(void* p, size_t bytes) {
-    if (!p) return;
+}  // namespace
+
+void* allocate(size_t bytes) {
     const size_t size = rounded(bytes);
-    munmap(p, size);
+    Blocks& b = blocks();
+    Block got{nullptr, 0};
+    {
+        std::lock_guard<std::mutex> lock(b.mutex);
+        size_t best = b.spare.size();
+        for (size_t i = 0; i < b.spare.size(); ++i)  // the smallest spare that wastes at most half
+            if (b.spare[i].size >= size && b.spare[i].size <= 2 * size &&
+                (best == b.spare.size() || b.spare[i].size < b.spare[best].size))
+                best = i;
+        if (best < b.spare.size()) {
+            got = b.spare[best];
+            b.spare.erase(b.spare.begin() + std::ptrdiff_t(best));
+            b.spare_bytes -= got.size;
+        }
+    }
+    if (!got.p) got = {map_block(size), size};
+    {
+        std::lock_guard<std::mutex> lock(b.mutex);
+        b.in_use.push_back(got);
+    }
+    account(std::ptrdiff_t(got.size));
+    return got.p;
+}
+
+void deallocate(void* p, size_t) {
+    if (!p) return;
+    Blocks& b = blocks();
+    std::vector<Block> unmap;
+    size_t size = 0;
+    {
+        std::lock_guard<std::mutex> lock(b.mutex);
+        size_t i = b.in_use.size();
+        while (i > 0 && b.in_use[i - 1].p != p) --i;
+        if (i == 0) return;  // not ours: cannot happen through HugePageAllocator
+        const Block block = b.in_use[i - 1];
+        b.in_use.erase(b.in_use.begin() + std::ptrdiff_t(i - 1));
+        size = block.size;
+        if (block.size > kSpareBytes) {
+            unmap.push_back(block);
+        } else {
+            while (b.spare_bytes + block.size > kSpareBytes) {  // the oldest spares make room
+                unmap.push_back(b.spare.front());
+                b.spare_bytes -= b.spare.front().size;
+                b.spare.erase(b.spare.begin());
+            }
+            b.spare.push_back(block);
+            b.spare_bytes += block.size;
+        }
+    }
+    for (const Block& u : unmap) munmap(u.p, u.size);
     account(-std::ptrdiff_t(size));
+}
+
+void release_spares() {
+    Blocks& b = blocks();
+    std::vector<Block> unmap;
+    {
+        std::lock_guard<std::mutex> lock(b.mutex);
+        unmap.swap(b.spare);
+        b.spare_bytes = 0;
+    }
+    for (const Block& u : unmap) munmap(u.p, u.size);
+}
+
+size_t spare_bytes() {
+    Blocks& b = blocks();
+    std::lock_guard<std::mutex> lock(b.mutex);
+    return b.spare_bytes;
 }
 #else
 void* allocate(size_t bytes) {
@@ -60,6 +146,10 @@ void deallocate(void* p, size_t bytes) {
     ::operator delete(p, std::align_val_t(kHuge));
     account(-std::ptrdiff_t(rounded(bytes)));
 }
+
+void release_spares() {}
+
+size_t spare_bytes() { return 0; }
 #endif
 
 size_t live_bytes() { return g_live.load(); }

@@ -6,6 +6,7 @@
 //    14 µs per 4 KiB page, 0.2 µs per 4 KiB of a huge page). Through malloc, whether an encode
 //    pays those faults depended on what the process had allocated before (glibc's dynamic mmap
 //    and trim thresholds), which moved the same encode's time by up to 2×.
+// Freed blocks are kept mapped for reuse, up to kSpareBytes in all (release_spares() unmaps them).
 // Smaller blocks go to operator new as usual.
 #pragma once
 
@@ -16,12 +17,17 @@
 namespace pmtok {
 
 namespace large_block {
-constexpr size_t kMinBytes = size_t(1) << 20;  // below this, operator new
+constexpr size_t kMinBytes = size_t(1) << 20;     // below this, operator new
+constexpr size_t kSpareBytes = size_t(64) << 20;  // freed blocks kept for reuse, at most
 // A block of at least `bytes` (>= kMinBytes), 2 MiB aligned; throws std::bad_alloc.
 void* allocate(size_t bytes);
 void deallocate(void* p, size_t bytes);
-// Bytes currently mapped by allocate(), rounded as mapped. For memory measurements.
+// Bytes of the blocks allocate() handed out and not yet deallocated, as mapped (whole 2 MiB
+// units; a reused spare may be up to twice the request). For memory measurements.
 size_t live_bytes();
+// The freed blocks kept for reuse: their bytes, and unmapping them all.
+size_t spare_bytes();
+void release_spares();
 // Called with +bytes / -bytes on every map / unmap (one observer per process; nullptr to remove).
 // For memory probes that also count operator new.
 void set_observer(void (*observer)(std::ptrdiff_t delta));
