@@ -9,6 +9,7 @@
 #include "pmtok/prepare.hpp"
 #include "progressive/replay.hpp"
 #include "util/flat_map.hpp"
+#include "util/huge_pages.hpp"
 
 namespace pmtok {
 
@@ -293,7 +294,7 @@ struct Decoder::State {
     // true when they end with the last token, an <eos>.
     bool parse_splits(const std::vector<Token>& tokens, size_t from) {
         const size_t n = tokens.size();
-        splits.reserve(splits.size() + (n - from) / 10 + 1);
+        reserve_huge(splits, splits.size() + (n - from) / 10 + 1);
         size_t i = from;
         auto point = [&](GridPoint& p) {
             if (i + 3 > n) return false;

@@ -5,7 +5,7 @@
 namespace pmtok {
 
 void CornerLists::reserve(size_t vertices, size_t corners) {
-    spans_.reserve(vertices);
+    reserve_huge(spans_, vertices);
     pool_.reserve(std::max(vertices << kMinLogCapacity, corners + corners / 2));
 }
 
@@ -53,11 +53,11 @@ ReplayMesh::ReplayMesh(const QuantizedMesh& base) : positions_(base.positions), 
 }
 
 void ReplayMesh::reserve(size_t vertices, size_t faces) {
-    positions_.reserve(vertices);
+    reserve_huge(positions_, vertices);
     corners_.reserve(vertices, 3 * faces);
     index_.reserve(vertices);
-    faces_.reserve(faces);
-    undo_.reserve(vertices > positions_.size() ? vertices - positions_.size() : 0);
+    reserve_huge(faces_, faces);
+    reserve_huge(undo_, vertices > positions_.size() ? vertices - positions_.size() : 0);
 }
 
 void ReplayMesh::add_face(const Triangle& f) {

@@ -6,6 +6,7 @@
 #include "progressive/corner_mesh.hpp"
 #include "progressive/quadric.hpp"
 #include "util/flat_map.hpp"
+#include "util/huge_pages.hpp"
 #include "util/indexed_heap.hpp"
 
 namespace pmtok {
@@ -51,7 +52,7 @@ public:
         std::vector<VSplit> collapses;
         // Each collapse removes a vertex. Reserving once avoids regrowing (and first-touching) the
         // array log2(n) times.
-        collapses.reserve(vertices_.size());
+        reserve_huge(collapses, vertices_.size());
         // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
             const Edge edge = orient(queue_.pop());

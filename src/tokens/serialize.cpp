@@ -5,6 +5,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/tokens.hpp"
+#include "util/huge_pages.hpp"
 
 namespace pmtok {
 
@@ -85,7 +86,7 @@ std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab,
                                                      " bins, the vocabulary " + std::to_string(vocab.bins));
     const SequenceStats st = plan(pm, max_tokens);
     std::vector<Token> out;
-    out.reserve(st.tokens);
+    reserve_huge(out, st.tokens);
     auto point = [&](const GridPoint& p) {
         for (uint16_t c : p) out.push_back(vocab.coord(c));
     };

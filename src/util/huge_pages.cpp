@@ -157,3 +157,18 @@ size_t live_bytes() { return g_live.load(); }
 void set_observer(void (*observer)(std::ptrdiff_t)) { g_observer.store(observer); }
 
 }  // namespace pmtok::large_block
+
+namespace pmtok {
+
+void advise_huge_pages(const void* data, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    const uintptr_t begin = (uintptr_t(data) + kHuge - 1) & ~(kHuge - 1);
+    const uintptr_t end = (uintptr_t(data) + bytes) & ~(kHuge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+#else
+    (void)data, (void)bytes;
+#endif
+}
+
+}  // namespace pmtok

@@ -66,4 +66,18 @@ struct HugePageAllocator {
 template <typename T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
+// Asks for huge pages on the whole 2 MiB units inside [data, data + bytes). For memory that malloc
+// handed out and nothing has touched yet: pages already faulted in stay as they are. glibc does the
+// same with GLIBC_TUNABLES=glibc.malloc.hugetlb=1.
+void advise_huge_pages(const void* data, size_t bytes);
+
+// reserve() for the std::vectors the public API returns (which cannot take HugePageAllocator), with
+// huge pages asked for on the new buffer before anything is written to it.
+template <typename T, typename A>
+void reserve_huge(std::vector<T, A>& v, size_t n) {
+    if (n <= v.capacity()) return;
+    v.reserve(n);
+    advise_huge_pages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
+}
+
 }  // namespace pmtok
