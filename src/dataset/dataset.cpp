@@ -1,8 +1,5 @@
 #include "pmtok/dataset.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -19,6 +16,7 @@
 #include "pmtok/pipeline.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/token_file.hpp"
+#include "util/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
@@ -44,30 +42,6 @@ std::string hex(uint64_t x) {
     throw Error(ErrorKind::io, path + ": " + what);
 }
 
-// Temporary name, write, fsync, rename: a file either appears complete or not at all.
-void write_durably(const std::string& path, const std::string& bytes) {
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) io_error(path, "cannot create");
-    size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n <= 0) {
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            io_error(path, "write failed");
-        }
-        done += size_t(n);
-    }
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
-        ::unlink(tmp.c_str());
-        io_error(path, "fsync failed");
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        ::unlink(tmp.c_str());
-        io_error(path, "rename failed");
-    }
-}
 
 std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -233,7 +207,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
             throw Error(ErrorKind::invalid_argument, out_dir + ": holds a run with other inputs or options (" +
                                                          run_path + "); use another directory or remove it");
     } else {
-        write_durably(run_path, identity.dump(2) + "\n");
+        write_file_atomically(run_path, identity.dump(2) + "\n");
     }
 
     std::vector<Unit> units;
@@ -303,9 +277,9 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
                 count(summary, r.line);
                 part += r.line.dump() + "\n";
             }
-            write_durably(tokens_path, npy_bytes_u16(tokens));
-            write_durably(offsets_path, npy_bytes_u64(offsets));
-            write_durably(part_path, part);
+            write_file_atomically(tokens_path, npy_bytes_u16(tokens));
+            write_file_atomically(offsets_path, npy_bytes_u64(offsets));
+            write_file_atomically(part_path, part);
             ++written;
         }
         manifest += part;
@@ -319,8 +293,8 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
 
     summary.seconds = elapsed();
     const fs::path dir(out_dir);
-    write_durably((dir / "manifest.jsonl").string(), manifest);
-    write_durably((dir / "vocab.json").string(), Json::parse(vocab.to_json()).dump(2) + "\n");
+    write_file_atomically((dir / "manifest.jsonl").string(), manifest);
+    write_file_atomically((dir / "vocab.json").string(), Json::parse(vocab.to_json()).dump(2) + "\n");
     Json s;
     s["format"] = "pmtok.dataset.summary";
     s["units"] = summary.units;
@@ -336,7 +310,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     s["timing"] = {{"seconds", summary.seconds},
                    {"units_per_second", summary.seconds > 0 ? double(summary.units) / summary.seconds : 0.0},
                    {"shards_reused", summary.shards_reused}};
-    write_durably((dir / "summary.json").string(), s.dump(2) + "\n");
+    write_file_atomically((dir / "summary.json").string(), s.dump(2) + "\n");
     return summary;
 }
 

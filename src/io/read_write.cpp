@@ -4,7 +4,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -16,6 +15,7 @@
 
 #include "io/formats.hpp"
 #include "pmtok/io.hpp"
+#include "util/atomic_file.hpp"
 
 namespace pmtok {
 
@@ -155,50 +155,6 @@ private:
     size_t size_ = 0;
 };
 
-bool write_all(int fd, const char* p, size_t n) {
-    while (n > 0) {
-        ssize_t w = ::write(fd, p, n);
-        if (w < 0) {
-            if (errno == EINTR) continue;
-            return false;
-        }
-        p += w;
-        n -= size_t(w);
-    }
-    return true;
-}
-
-// Writes bytes to a unique temporary file next to path, then renames it over path.
-void atomic_write(const std::string& path, const std::string& bytes) {
-    static std::atomic<unsigned long> counter{0};
-    std::string tmp;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        unsigned long n = counter.fetch_add(1, std::memory_order_relaxed);
-        tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
-        // 0666 minus the umask, like any created file.
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd < 0 && errno != EEXIST) break;
-    }
-    if (fd < 0) fail(ErrorKind::io, path, "cannot create temporary file " + tmp + ": " + errno_text(errno));
-    if (!write_all(fd, bytes.data(), bytes.size())) {
-        int e = errno;
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        fail(ErrorKind::io, path, "write error: " + errno_text(e));
-    }
-    if (::close(fd) != 0) {
-        int e = errno;
-        ::unlink(tmp.c_str());
-        fail(ErrorKind::io, path, "write error: " + errno_text(e));
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        int e = errno;
-        ::unlink(tmp.c_str());
-        fail(ErrorKind::io, path, "cannot rename temporary file into place: " + errno_text(e));
-    }
-}
-
 }  // namespace
 }  // namespace io
 
@@ -286,7 +242,7 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
             io::fail(ErrorKind::invalid_argument, path,
                      "unknown file extension for writing (expected .obj .ply .off .stl or .glb)");
     }
-    io::atomic_write(path, bytes);
+    write_file_atomically(path, bytes);
 }
 
 }  // namespace pmtok

@@ -2,10 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -19,6 +17,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
+#include "util/atomic_file.hpp"
 
 namespace pmtok {
 
@@ -53,29 +52,7 @@ void write_stdout(const std::string& bytes) {
 
 void write_atomically(const std::string& path, const std::string& bytes) {
     if (path == "-") return write_stdout(bytes);
-    static std::atomic<unsigned> counter{0};
-    const fs::path target(path);
-    if (target.filename().empty()) fail(ErrorKind::io, path, "not a file name");
-    const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp-" +
-                                                  std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (!out) fail(ErrorKind::io, path, std::string("cannot create file: ") + std::strerror(errno));
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            fs::remove(temp, ignored);
-            fail(ErrorKind::io, path, "write failed");
-        }
-    }
-    std::error_code ec;
-    fs::rename(temp, target, ec);
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
-        fail(ErrorKind::io, path, "cannot rename the temporary file into place: " + ec.message());
-    }
+    write_file_atomically(path, bytes);
 }
 
 std::string read_all(const std::string& path) {

@@ -1,0 +1,59 @@
+#include "util/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+
+#include "pmtok/error.hpp"
+
+namespace pmtok {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int error) {
+    throw Error(ErrorKind::io, path + ": " + what + ": " + std::strerror(error));
+}
+
+bool write_all(int fd, const char* p, size_t n) {
+    while (n > 0) {
+        const ssize_t w = ::write(fd, p, n);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            return false;
+        }
+        p += w;
+        n -= size_t(w);
+    }
+    return true;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+    static std::atomic<unsigned long> counter{0};
+    std::string tmp;
+    int fd = -1;
+    // Unique per process and call, so that threads and concurrent runs never share a temporary.
+    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+        tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);  // 0666 minus the umask
+        if (fd < 0 && errno != EEXIST) break;
+    }
+    if (fd < 0) fail(path, "cannot create temporary file " + tmp, errno);
+    auto abandon = [&](const char* what) {
+        const int e = errno;
+        if (fd >= 0) ::close(fd);
+        ::unlink(tmp.c_str());
+        fail(path, what, e);
+    };
+    if (!write_all(fd, bytes.data(), bytes.size())) abandon("write error");
+    if (::fsync(fd) != 0) abandon("cannot flush to disk");
+    const int closed = ::close(fd);
+    fd = -1;
+    if (closed != 0) abandon("write error");
+    if (::rename(tmp.c_str(), path.c_str()) != 0) abandon("cannot rename the temporary file into place");
+}
+
+}  // namespace pmtok
