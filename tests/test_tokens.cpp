@@ -323,6 +323,9 @@ TEST(Malformed, RejectedWithReasonAndPosition) {
     fails_with({bos, c(1), c(2), c(3), c(4), c(5), c(6), c(7), c(8), sep}, "token 9");  // M0 of 8 tokens
     fails_with({bos, c(1), c(2), c(3), c(4), c(5), c(6), c(7), c(8), sep}, "sep_mid_face");
     fails_with({bos, sep}, "empty_base");
+    fails_with({bos, eos}, "eos_in_base");
+    fails_with({bos, c(1), c(2), c(3), eos}, "eos_in_base");                                   // mid-face
+    fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0), eos}, "eos_in_base");  // after a face
     fails_with({bos, c(1), c(1), c(1), c(1), c(1), c(1)}, "degenerate_face");
     // Two triangles sharing only a vertex: a bow-tie, caught when <sep> closes M0.
     fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),

@@ -30,6 +30,7 @@ enum class DecodeError {
     r_not_neighbor,      // ... no valid r for this s and l
     t_occupied,          // ... only positions already taken
     grid_full,           // a vsplit cannot start: every grid position is taken
+    eos_in_base,         // <eos> before <sep>: M0 is not finished (added last to keep the values)
 };
 const char* to_string(DecodeError error);
 

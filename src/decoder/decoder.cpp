@@ -27,6 +27,7 @@ const char* to_string(DecodeError e) {
         case DecodeError::invalid_base_mesh: return "invalid_base_mesh";
         case DecodeError::not_canonical: return "not_canonical";
         case DecodeError::eos_mid_split: return "eos_mid_split";
+        case DecodeError::eos_in_base: return "eos_in_base";
         case DecodeError::s_not_vertex: return "s_not_vertex";
         case DecodeError::l_not_neighbor: return "l_not_neighbor";
         case DecodeError::r_not_neighbor: return "r_not_neighbor";
@@ -247,6 +248,7 @@ struct Decoder::State {
             case Phase::start: return t == vocab.bos ? DecodeError::none : DecodeError::expected_bos;
             case Phase::base:
                 if (t == vocab.sep) return check_sep();
+                if (t == vocab.eos) return DecodeError::eos_in_base;
                 if (!coord) return DecodeError::unexpected_token;
                 if (slot == 5 || slot == 8) return check_base_corner(vocab.value(t));
                 return DecodeError::none;
