@@ -178,6 +178,7 @@ TEST(Cli, EncodeDecodeEveryMeshFormatExactly) {
     const TokenFile tf = read_token_file(dir.file("t.json"));
     ASSERT_TRUE(tf.has_stats);
     EXPECT_EQ(tf.source, kBunny);
+    EXPECT_EQ(tf.encoder, std::string("pmtok ") + PMTOK_VERSION + ", engine fast");
     EXPECT_EQ(tf.stats.faces, expected.mesh.faces.size());
     EXPECT_EQ(tf.stats.tokens, tf.tokens.size());
 

@@ -29,6 +29,7 @@ TokenFile sample_file(size_t n = 200) {
     TokenFile f;
     f.vocab = Vocabulary::reference(256);
     f.source = "meshes/\"quoted\" \xc3\xa9l\xc3\xa9phant.obj";  // quotes and UTF-8 survive
+    f.encoder = "pmtok 9.9.9, engine \"x\"";
     std::mt19937 rng(7);
     f.tokens.push_back(f.vocab.bos);
     for (size_t i = 0; i < n; ++i) f.tokens.push_back(Token(f.vocab.coord_offset + rng() % 256));
@@ -92,6 +93,7 @@ TEST(TokenFile, JsonRoundTripKeepsEverything) {
     EXPECT_EQ(g.tokens, f.tokens);
     EXPECT_TRUE(g.vocab == f.vocab);
     EXPECT_EQ(g.source, f.source);
+    EXPECT_EQ(g.encoder, f.encoder);
     ASSERT_TRUE(g.has_stats);
     EXPECT_EQ(g.stats.faces, 120u);
     EXPECT_EQ(g.stats.base_faces, 4u);
@@ -101,7 +103,7 @@ TEST(TokenFile, JsonRoundTripKeepsEverything) {
     EXPECT_EQ(g.stats.tokens, f.tokens.size());
     // The documented fields are present, derived ones included.
     const std::string text = slurp(path);
-    for (const char* key : {"\"format\": \"pmtok.tokens\"", "\"version\": 1", "\"vocabulary\"", "\"source\"",
+    for (const char* key : {"\"format\": \"pmtok.tokens\"", "\"version\": 1", "\"vocabulary\"", "\"source\"", "\"encoder\"",
                             "\"stats\"", "\"meshxl_ratio\"", "\"without_halfedge_tokens\"", "\"tokens\": ["})
         EXPECT_NE(text.find(key), std::string::npos) << key;
 }

@@ -345,6 +345,7 @@ std::string json_bytes(const TokenFile& f) {
     out += "  \"vocabulary\": " + nlohmann::ordered_json::parse(f.vocab.to_json()).dump() + ",\n";
     out += "  \"source\": " + nlohmann::json(f.source).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
            ",\n";
+    if (!f.encoder.empty()) out += "  \"encoder\": " + nlohmann::json(f.encoder).dump() + ",\n";
     if (f.has_stats) out += "  \"stats\": " + f.stats.to_json() + ",\n";
     out += "  \"tokens\": [";
     for (size_t i = 0; i < f.tokens.size(); ++i) {
@@ -390,6 +391,10 @@ TokenFile parse_json(const std::string& bytes, const std::string& name) {
     if (j.contains("source")) {
         if (!j["source"].is_string()) fail(ErrorKind::parse, name, "'source' is not a string");
         f.source = j["source"].get<std::string>();
+    }
+    if (j.contains("encoder")) {
+        if (!j["encoder"].is_string()) fail(ErrorKind::parse, name, "'encoder' is not a string");
+        f.encoder = j["encoder"].get<std::string>();
     }
     if (!j.contains("tokens") || !j["tokens"].is_array()) fail(ErrorKind::parse, name, "missing 'tokens' array");
     const nlohmann::json& tokens = j["tokens"];
