@@ -147,11 +147,15 @@ private:
         // Link condition: s and t share exactly the apexes of the faces on the edge.
         ++epoch_;
         size_t s_degree = 0, t_degree = 0, common = 0;
+        // The mark sits in a record's last cache line; a collapse then re-prices every neighbour,
+        // reading its quadric from the first line too, so that line is asked for now.
         const bool s_border = m_.for_each_edge(s, [&](uint32_t x, uint32_t) {
+            __builtin_prefetch(&vertices_[x]);
             vertices_[x].mark = epoch_;
             ++s_degree;
         });
         const bool t_border = m_.for_each_edge(t, [&](uint32_t x, uint32_t) {
+            __builtin_prefetch(&vertices_[x]);
             common += x != s && vertices_[x].mark == epoch_;
             ++t_degree;
         });
