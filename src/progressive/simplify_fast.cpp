@@ -114,6 +114,14 @@ private:
         const bool keep_a = ca != cb ? ca < cb : pack(a.p) < pack(b.p);
         return {keep_a ? ca : cb, keep_a};
     }
+    // The same cost from the two ends, when the caller knows them: the sum of quadrics commutes
+    // exactly and the cost is the smaller of the two, so it equals evaluate(e).cost, without the
+    // random read of edge_corner[e].
+    double cost(uint32_t u, uint32_t v) const {
+        const Vertex &a = vertices_[u], &b = vertices_[v];
+        const Quadric q = a.q + b.q;
+        return std::min(q.evaluate(a.p), q.evaluate(b.p));
+    }
     Edge orient(uint32_t e) const {
         const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
         const uint32_t a = vertex(c), b = vertex(next(c));
@@ -218,7 +226,7 @@ private:
 
         m_.for_each_edge(s, [&](uint32_t x, uint32_t a) {
             if (parked(a)) unpark(s, x);
-            queue_.set(a, evaluate(a).cost);
+            queue_.set(a, cost(s, x));
         });
         // Edges refused before may have become valid now that the neighbourhood changed: those at
         // s's neighbours go back in the queue. The counts spare walking the 2-ring when there are none.
@@ -227,7 +235,7 @@ private:
             m_.for_each_edge(x, [&](uint32_t y, uint32_t b) {
                 if (!parked(b)) return;
                 unpark(x, y);
-                queue_.set(b, evaluate(b).cost);
+                queue_.set(b, cost(x, y));
             });
         });
     }
