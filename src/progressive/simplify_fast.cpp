@@ -115,12 +115,13 @@ private:
         return {keep_a ? ca : cb, keep_a};
     }
     // The same cost from the two ends, when the caller knows them: the sum of quadrics commutes
-    // exactly and the cost is the smaller of the two, so it equals evaluate(e).cost, without the
-    // random read of edge_corner[e].
+    // exactly and evaluate() keeps the smaller of the two costs (either one on a tie), so this
+    // equals evaluate(e).cost in either order of u and v, without the random read of edge_corner[e].
     double cost(uint32_t u, uint32_t v) const {
         const Vertex &a = vertices_[u], &b = vertices_[v];
         const Quadric q = a.q + b.q;
-        return std::min(q.evaluate(a.p), q.evaluate(b.p));
+        const double ca = q.evaluate(a.p), cb = q.evaluate(b.p);
+        return ca < cb ? ca : cb;
     }
     Edge orient(uint32_t e) const {
         const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
