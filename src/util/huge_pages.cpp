@@ -37,7 +37,9 @@ struct Block {
 // Every mapped block, and the freed ones kept for reuse (spares). Reusing a spare touches warm
 // pages instead of faulting in fresh huge pages, which the kernel must zero: about 5 % of a
 // 100k-face encode here. A few dozen blocks are live at most, so lists do.
+constexpr size_t kMaxSpares = kSpareBytes / kHuge;  // each spare is at least one huge page
 struct Blocks {
+    Blocks() { spare.reserve(kMaxSpares); }  // so that deallocate() never allocates
     std::mutex mutex;
     std::vector<Block> in_use, spare;
     size_t spare_bytes = 0;
@@ -81,9 +83,12 @@ void* allocate(size_t bytes) {
         }
     }
     if (!got.p) got = {map_block(size), size};
-    {
+    try {
         std::lock_guard<std::mutex> lock(b.mutex);
         b.in_use.push_back(got);
+    } catch (...) {
+        munmap(got.p, got.size);
+        throw;
     }
     account(std::ptrdiff_t(got.size));
     return got.p;
@@ -92,8 +97,8 @@ void* allocate(size_t bytes) {
 void deallocate(void* p, size_t) {
     if (!p) return;
     Blocks& b = blocks();
-    std::vector<Block> unmap;
-    size_t size = 0;
+    Block unmap[kMaxSpares + 1];  // deallocate() runs in destructors: no allocation here
+    size_t unmaps = 0, size = 0;
     {
         std::lock_guard<std::mutex> lock(b.mutex);
         size_t i = b.in_use.size();
@@ -103,10 +108,10 @@ void deallocate(void* p, size_t) {
         b.in_use.erase(b.in_use.begin() + std::ptrdiff_t(i - 1));
         size = block.size;
         if (block.size > kSpareBytes) {
-            unmap.push_back(block);
+            unmap[unmaps++] = block;
         } else {
             while (b.spare_bytes + block.size > kSpareBytes) {  // the oldest spares make room
-                unmap.push_back(b.spare.front());
+                unmap[unmaps++] = b.spare.front();
                 b.spare_bytes -= b.spare.front().size;
                 b.spare.erase(b.spare.begin());
             }
@@ -114,19 +119,16 @@ void deallocate(void* p, size_t) {
             b.spare_bytes += block.size;
         }
     }
-    for (const Block& u : unmap) munmap(u.p, u.size);
+    for (size_t i = 0; i < unmaps; ++i) munmap(unmap[i].p, unmap[i].size);
     account(-std::ptrdiff_t(size));
 }
 
 void release_spares() {
     Blocks& b = blocks();
-    std::vector<Block> unmap;
-    {
-        std::lock_guard<std::mutex> lock(b.mutex);
-        unmap.swap(b.spare);
-        b.spare_bytes = 0;
-    }
-    for (const Block& u : unmap) munmap(u.p, u.size);
+    std::lock_guard<std::mutex> lock(b.mutex);
+    for (const Block& u : b.spare) munmap(u.p, u.size);
+    b.spare.clear();  // keeps the reserved capacity
+    b.spare_bytes = 0;
 }
 
 size_t spare_bytes() {
