@@ -15,8 +15,9 @@ target_link_libraries(pmtok_tests PRIVATE pmtok GTest::gtest GTest::gtest_main O
 add_dependencies(pmtok_tests pmtok_cli)
 include(GoogleTest)
 gtest_discover_tests(pmtok_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-# With the sanitizers, GCC 12 reports false -Wmaybe-uninitialized warnings inside system headers:
-# libstdc++'s <regex> (test_cli.cpp) and OpenMesh's PropertyT::push_back (test_oracle.cpp).
+# GCC 12 reports false -Wmaybe-uninitialized warnings inside system headers: OpenMesh's
+# PropertyT::push_back (test_oracle.cpp), and with the sanitizers libstdc++'s <regex> (test_cli.cpp).
+set_source_files_properties(test_oracle.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 if(PMTOK_SANITIZE)
-  set_source_files_properties(test_cli.cpp test_oracle.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  set_source_files_properties(test_cli.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()

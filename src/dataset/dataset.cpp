@@ -42,7 +42,6 @@ std::string hex(uint64_t x) {
     throw Error(ErrorKind::io, path + ": " + what);
 }
 
-
 std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) io_error(path, "cannot open");

@@ -2,7 +2,6 @@
 
 #include <nlohmann/json.hpp>
 
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -343,9 +342,12 @@ std::string json_bytes(const TokenFile& f) {
     out += "  \"format\": \"" + std::string(kFormatName) + "\",\n";
     out += "  \"version\": " + std::to_string(kFormatVersion) + ",\n";
     out += "  \"vocabulary\": " + nlohmann::ordered_json::parse(f.vocab.to_json()).dump() + ",\n";
-    out += "  \"source\": " + nlohmann::json(f.source).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-           ",\n";
-    if (!f.encoder.empty()) out += "  \"encoder\": " + nlohmann::json(f.encoder).dump() + ",\n";
+    // Free text from the caller: bytes that are not UTF-8 become U+FFFD rather than an exception.
+    auto text = [](const std::string& t) {
+        return nlohmann::json(t).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    };
+    out += "  \"source\": " + text(f.source) + ",\n";
+    if (!f.encoder.empty()) out += "  \"encoder\": " + text(f.encoder) + ",\n";
     if (f.has_stats) out += "  \"stats\": " + f.stats.to_json() + ",\n";
     out += "  \"tokens\": [";
     for (size_t i = 0; i < f.tokens.size(); ++i) {
