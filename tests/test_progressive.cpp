@@ -7,6 +7,7 @@
 #include "pmtok/io.hpp"
 #include "pmtok/progressive.hpp"
 #include "progressive/quadric.hpp"
+#include "progressive/replay.hpp"
 #include "util/flat_map.hpp"
 
 #include <map>
@@ -275,3 +276,31 @@ TEST(FastEngine, EveryCollapseKeepsTheCheaperEnd) {
     expect_cheaper_direction_every_time(prepared(gen::grid(30), 32));
     expect_cheaper_direction_every_time(prepared(read_mesh(std::string(PMTOK_DATA_DIR) + "/bunny.obj"), 128));
 }
+
+namespace pmtok {
+namespace {
+
+// A list keeps its block's capacity when it shrinks: refilling it (as ReplayMesh::apply does with
+// s's corners) must not move it again, and the contents survive every move.
+TEST(CornerLists, ShrinkingKeepsTheCapacity) {
+    CornerLists lists;
+    lists.add_vertex();
+    lists.add_vertex();
+    for (uint32_t c = 0; c < 20; ++c) lists.push(0, c);  // 8 -> 16 -> 32
+    ASSERT_EQ(lists.size(0), 20u);
+    for (uint32_t c = 0; c < 20; ++c) EXPECT_EQ(lists.begin(0)[c], c);
+    const uint32_t* block = lists.begin(0);
+    lists.clear(0);
+    for (uint32_t c = 0; c < 32; ++c) lists.push(0, 100 + c);  // fits the 32 it has
+    EXPECT_EQ(lists.begin(0), block);
+    lists.push(0, 132);  // the 33rd moves it
+    ASSERT_EQ(lists.size(0), 33u);
+    for (uint32_t c = 0; c < 33; ++c) EXPECT_EQ(lists.begin(0)[c], 100 + c);
+    lists.remove(0, 105);  // the last one takes its place
+    EXPECT_EQ(lists.size(0), 32u);
+    EXPECT_EQ(lists.begin(0)[5], 132u);
+    EXPECT_EQ(lists.size(1), 0u);
+}
+
+}  // namespace
+}  // namespace pmtok

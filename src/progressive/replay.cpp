@@ -9,10 +9,6 @@ void CornerLists::reserve(size_t vertices, size_t corners) {
     pool_.reserve(std::max(vertices << kMinLogCapacity, corners + corners / 2));
 }
 
-uint32_t CornerLists::capacity_class(uint32_t size) {
-    return size <= (uint32_t(1) << kMinLogCapacity) ? kMinLogCapacity : 32 - uint32_t(__builtin_clz(size - 1));
-}
-
 uint32_t CornerLists::allocate(uint32_t log_capacity) {
     std::vector<uint32_t>& free = free_[log_capacity];
     if (!free.empty()) {
@@ -31,10 +27,11 @@ void CornerLists::pop_vertex() {
 }
 
 void CornerLists::grow(Span& span) {
-    const uint32_t moved = allocate(capacity_class(span.size) + 1);  // may reallocate pool_: indices only
+    const uint32_t moved = allocate(span.log_capacity + 1);  // may reallocate pool_: indices only
     std::copy_n(pool_.begin() + span.begin, span.size, pool_.begin() + moved);
     release(span);
     span.begin = moved;
+    ++span.log_capacity;
 }
 
 void CornerLists::remove(uint32_t v, uint32_t corner) {

@@ -12,12 +12,13 @@
 namespace pmtok {
 
 // The corners (3 * face + i) at each vertex, unordered, each vertex's in one block of a shared pool:
-// walking a star reads one block rather than chasing a linked list through memory. Blocks hold
-// max(8, bit_ceil(size)) corners at least; a full one moves to a block twice its size.
+// walking a star reads one block rather than chasing a linked list through memory. Blocks hold 8
+// corners at first; a full one moves to a block twice its size. A block keeps its capacity when
+// the list shrinks (apply() clears s's list and refills it), so it is stored, not derived from size.
 class CornerLists {
 public:
     void reserve(size_t vertices, size_t corners);
-    void add_vertex() { spans_.push_back({allocate(kMinLogCapacity), 0}); }
+    void add_vertex() { spans_.push_back({allocate(kMinLogCapacity), 0, kMinLogCapacity}); }
     void pop_vertex();
 
     uint32_t size(uint32_t v) const { return spans_[v].size; }
@@ -26,8 +27,7 @@ public:
     const uint32_t* end(uint32_t v) const { return begin(v) + size(v); }
     void push(uint32_t v, uint32_t corner) {
         Span& span = spans_[v];
-        // Full when its size is a power of two from the minimum capacity on (the capacity may be more).
-        if (span.size >= (uint32_t(1) << kMinLogCapacity) && (span.size & (span.size - 1)) == 0) grow(span);
+        if (span.size == (uint32_t(1) << span.log_capacity)) grow(span);
         pool_[span.begin + span.size++] = corner;
     }
     void remove(uint32_t v, uint32_t corner);  // moves the last corner into its place
@@ -42,12 +42,13 @@ public:
 private:
     static constexpr uint32_t kMinLogCapacity = 3;
     struct Span {
-        uint32_t begin, size;
+        uint32_t begin;
+        uint32_t size : 27, log_capacity : 5;  // 8 bytes a vertex
     };
-    static uint32_t capacity_class(uint32_t size);  // log2 of the capacity a block of `size` has
+    static_assert(sizeof(Span) == 8, "spans are visited at random: keep them small");
     uint32_t allocate(uint32_t log_capacity);
     void grow(Span& span);  // moves a full block to one twice as big
-    void release(const Span& span) { free_[capacity_class(span.size)].push_back(span.begin); }
+    void release(const Span& span) { free_[span.log_capacity].push_back(span.begin); }
 
     std::vector<Span> spans_;
     HugeVector<uint32_t> pool_;
