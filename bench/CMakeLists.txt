@@ -11,7 +11,7 @@ target_include_directories(pmtok_bench_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} 
 target_link_libraries(pmtok_bench_cases PUBLIC pmtok)
 target_compile_options(pmtok_bench_cases PRIVATE -Wall -Wextra)
 
-add_executable(pmtok_bench bench_pmtok.cpp peers.cpp)
+add_executable(pmtok_bench bench_pmtok.cpp peers.cpp latency.cpp)
 target_compile_options(pmtok_bench PRIVATE -Wall -Wextra)
 # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's 4x4 matrices (CGAL's quadrics) and
 # OpenMesh's PropertyT::push_back, both in system headers (as for src/progressive/simplify_cgal.cpp).

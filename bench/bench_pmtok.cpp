@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cases.hpp"
+#include "latency.hpp"
 #include "peers.hpp"
 #include "pmtok/decoder.hpp"
 #include "pmtok/prepare.hpp"
@@ -388,6 +389,7 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&rest_argc, rest.data());
     if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
     register_all(cases, o);
+    bench::register_memory_latency(o.smoke);
     benchmark::AddCustomContext("pmtok.generated_bins", std::to_string(co.generated_bins));
     benchmark::AddCustomContext("pmtok.sample_bins", std::to_string(co.sample_bins));
     benchmark::AddCustomContext("pmtok.smoke", o.smoke ? "true" : "false");

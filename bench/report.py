@@ -174,6 +174,17 @@ def main(argv):
                     markdown))
         print()
 
+    # ---- memory latency ----
+    lat = sorted((get("memory_latency", c, "bytes"), c, get("memory_latency", c, "ns_per_load"))
+                 for c in cases if get("memory_latency", c, "ns_per_load") is not None)
+    if lat:
+        base = lat[0][2]
+        rows = [[c, "%.1f" % ns, fmt_ratio(ns / base)] for (_, c, ns) in lat]
+        print("Dependent-load latency: one load's address is the last load's value, over a random cycle of"
+              " cache lines in a block of the given size (the floor under per-face cost at scale)")
+        print(table(["block", "ns per load", "vs smallest"], rows, markdown))
+        print()
+
     # ---- decode and mask ----
     rows = []
     for c in cases:
@@ -238,9 +249,12 @@ def main(argv):
         members.sort()
         if len(members) > 1 and members[-1][0] >= 900000:
             a, b = get("encode_fast", members[0][1], "ns_per_face"), get("encode_fast", members[-1][1], "ns_per_face")
+            ma, mb = (get("meshopt_simplify", members[0][1], "ns_per_face"),
+                      get("meshopt_simplify", members[-1][1], "ns_per_face"))
+            peer = " (meshopt %s)" % fmt_ratio(mb / ma) if ma and mb else ""
             if a and b:
                 targets.append(["per-face cost %s within 2x of %s" % (members[-1][1], members[0][1]),
-                                fmt_ratio(b / a), verdict(b / a <= 2)])
+                                fmt_ratio(b / a) + peer, verdict(b / a <= 2)])
     for c in cases:
         d = get("decode", c, "vsplits_per_s")
         if d is not None:
