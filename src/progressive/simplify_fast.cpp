@@ -1,6 +1,7 @@
 // pmtok's own collapse loop on a corner table: cheapest valid half-edge collapse first (an indexed
 // heap), exact integer geometric predicates. See progressive.hpp for the contract.
 #include <algorithm>
+#include <array>
 
 #include "progressive/engines.hpp"
 #include "progressive/corner_mesh.hpp"
@@ -57,6 +58,7 @@ public:
         while (!queue_.empty()) {
             const Edge edge = orient(queue_.pop());
             const uint32_t next_edge = queue_.empty() ? kNone : queue_.top();
+            next_ends_ = {kNone, kNone};
             if (next_edge != kNone) __builtin_prefetch(&m_.edge_corner[next_edge]);
             VSplit record;
             const Verdict verdict = check(edge, record);
@@ -130,14 +132,25 @@ private:
     }
 
     // The next pop is most likely the top of now (a collapse seldom makes a cheaper edge): its
-    // corner is fetched while this collapse is checked, its faces and ends while it is applied.
-    void prefetch_edge(uint32_t e) const {
+    // corner is fetched while this collapse is checked, its faces, its ends' records and their
+    // corner_of while it is applied, and the first face of each end's fan halfway through that
+    // (prefetch_fans), once corner_of has arrived.
+    void prefetch_edge(uint32_t e) {
         const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
         if (o != kNone) __builtin_prefetch(&m_.corners[o]);
-        for (const uint32_t v : {vertex(c), vertex(next(c))}) {
+        next_ends_ = {vertex(c), vertex(next(c))};
+        for (const uint32_t v : next_ends_) {
             const char* record = reinterpret_cast<const char*>(&vertices_[v]);
             __builtin_prefetch(record);
             __builtin_prefetch(record + sizeof(Vertex) - 1);
+            __builtin_prefetch(&m_.corner_of[v]);
+        }
+    }
+    void prefetch_fans() const {
+        if (next_ends_[0] == kNone) return;
+        for (const uint32_t v : next_ends_) {
+            const uint32_t c = m_.corner_of[v];
+            if (c != kNone) __builtin_prefetch(&m_.corners[c]), __builtin_prefetch(&m_.corners[prev(c)]);
         }
     }
 
@@ -157,14 +170,17 @@ private:
         ++epoch_;
         size_t s_degree = 0, t_degree = 0, common = 0;
         // The mark sits in a record's last cache line; a collapse then re-prices every neighbour,
-        // reading its quadric from the first line too, so that line is asked for now.
-        const bool s_border = m_.for_each_edge(s, [&](uint32_t x, uint32_t) {
+        // reading its quadric from the first line too, so that line is asked for now. It also
+        // re-prices or removes every edge met here, so their heap slots are asked for as well.
+        const bool s_border = m_.for_each_edge(s, [&](uint32_t x, uint32_t a) {
             __builtin_prefetch(&vertices_[x]);
+            queue_.prefetch_slot(a);
             vertices_[x].mark = epoch_;
             ++s_degree;
         });
-        const bool t_border = m_.for_each_edge(t, [&](uint32_t x, uint32_t) {
+        const bool t_border = m_.for_each_edge(t, [&](uint32_t x, uint32_t a) {
             __builtin_prefetch(&vertices_[x]);
+            queue_.prefetch_slot(a);
             common += x != s && vertices_[x].mark == epoch_;
             ++t_degree;
         });
@@ -224,6 +240,7 @@ private:
         m_.corner_of[s] = leaving_s;
         m_.corner_of[t] = kNone;
         vs.q = vs.q + vt.q;
+        prefetch_fans();
 
         m_.for_each_edge(s, [&](uint32_t x, uint32_t a) {
             if (parked(a)) unpark(s, x);
@@ -244,6 +261,7 @@ private:
     CornerMesh m_;
     HugeVector<Vertex> vertices_;
     uint32_t epoch_ = 0;
+    std::array<uint32_t, 2> next_ends_{kNone, kNone};  // of the edge prefetch_edge() was given
     IndexedHeap queue_;
 };
 

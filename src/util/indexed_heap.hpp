@@ -48,6 +48,9 @@ public:
         down(slot_[last.id]);
     }
 
+    // A hint that id's priority is set or removed soon: loads its slot.
+    void prefetch_slot(uint32_t id) const { __builtin_prefetch(&slot_[id]); }
+
     uint32_t pop() {
         const uint32_t id = heap_[0].id;
         remove(id);
@@ -81,6 +84,12 @@ private:
         while (true) {
             const uint32_t first = 4 * i + 1;
             if (first >= n) break;
+            // The grandchildren (16 entries, 5 lines) are asked for a level ahead: beyond the cached top
+            // of a large heap each level of a descent is a miss, and this overlaps two of them.
+            if (16 * i + 5 < n) {
+                const char* grandchildren = reinterpret_cast<const char*>(&heap_[16 * i + 5]);
+                for (int line = 0; line < 5; ++line) __builtin_prefetch(grandchildren + 64 * line);
+            }
             uint32_t best = first;
             const uint32_t last = first + 4 < n ? first + 4 : n;
             for (uint32_t c = first + 1; c < last; ++c)
