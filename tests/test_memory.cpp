@@ -1,10 +1,15 @@
-// The allocator behind the engines' large working arrays (src/util/huge_pages.hpp).
+// The allocator behind the engines' large working arrays (src/util/huge_pages.hpp) and its public
+// face (pmtok/memory.hpp).
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <new>
 #include <vector>
 
+#include "generators.hpp"
+#include "pmtok/memory.hpp"
+#include "pmtok/prepare.hpp"
+#include "pmtok/progressive.hpp"
 #include "util/huge_pages.hpp"
 
 namespace pmtok {
@@ -106,6 +111,27 @@ TEST(LargeBlock, TheObserverSeesEveryMapAndUnmap) {
     EXPECT_EQ(g_calls, 4u);
     HugeVector<char> c(5 << 20);  // no observer any more
     EXPECT_EQ(g_calls, 4u);
+}
+
+// Through the public API: an encode large enough for mapped arrays leaves spares behind, which
+// release_cached_memory() returns; a second encode gives the same result either way.
+TEST(CachedMemory, AnEncodeLeavesSparesThatReleaseReturns) {
+    const QuantizedMesh mesh = prepare(gen::torus(250, 200), {4096}).mesh;  // 100k faces
+    release_cached_memory();
+    EXPECT_EQ(cached_memory_bytes(), 0u);
+    const ProgressiveMesh first = simplify(mesh);
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+    EXPECT_GT(cached_memory_bytes(), 0u);  // the corner table, records and heap, freed at the end
+#else
+    EXPECT_EQ(cached_memory_bytes(), 0u);  // no mapped blocks: operator new serves them all
+#endif
+    EXPECT_LE(cached_memory_bytes(), large_block::kSpareBytes);
+    release_cached_memory();
+    EXPECT_EQ(cached_memory_bytes(), 0u);
+    const ProgressiveMesh again = simplify(mesh);
+    EXPECT_EQ(again.base.faces, first.base.faces);
+    ASSERT_EQ(again.splits.size(), first.splits.size());
+    for (size_t i = 0; i < first.splits.size(); ++i) ASSERT_EQ(again.splits[i].t, first.splits[i].t) << i;
 }
 
 }  // namespace

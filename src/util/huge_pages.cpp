@@ -1,5 +1,7 @@
 #include "util/huge_pages.hpp"
 
+#include "pmtok/memory.hpp"
+
 #include <atomic>
 #include <cstdint>
 #include <mutex>
@@ -172,5 +174,9 @@ void advise_huge_pages(const void* data, size_t bytes) {
     (void)data, (void)bytes;
 #endif
 }
+
+// The public face of the spare blocks (pmtok/memory.hpp).
+size_t cached_memory_bytes() { return large_block::spare_bytes(); }
+void release_cached_memory() { large_block::release_spares(); }
 
 }  // namespace pmtok
