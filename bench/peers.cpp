@@ -47,11 +47,13 @@ struct Exhaust {
 
 }  // namespace
 
+template <>
 struct CgalEdgeCollapse::Impl {
     CgalMesh pristine, work;
 };
 
-CgalEdgeCollapse::CgalEdgeCollapse(const pmtok::QuantizedMesh& mesh) : impl_(std::make_unique<Impl>()) {
+template <>
+CgalEdgeCollapse::PeerCollapse(const pmtok::QuantizedMesh& mesh) : impl_(std::make_unique<Impl>()) {
     CgalMesh& sm = impl_->pristine;
     sm.reserve(CgalMesh::size_type(mesh.positions.size()), CgalMesh::size_type(mesh.faces.size() * 3 / 2 + 3),
                CgalMesh::size_type(mesh.faces.size()));
@@ -61,11 +63,10 @@ CgalEdgeCollapse::CgalEdgeCollapse(const pmtok::QuantizedMesh& mesh) : impl_(std
             CgalMesh::null_face())
             throw std::runtime_error("CGAL Surface_mesh refused a face");
 }
-CgalEdgeCollapse::~CgalEdgeCollapse() = default;
-CgalEdgeCollapse::CgalEdgeCollapse(CgalEdgeCollapse&&) noexcept = default;
-
+template <>
 void CgalEdgeCollapse::reset() { impl_->work = impl_->pristine; }
 
+template <>
 size_t CgalEdgeCollapse::run() {
     CgalMesh& sm = impl_->work;
     GhPolicies gh(sm);  // attaches its quadric property to the working copy; filled by edge_collapse
@@ -73,6 +74,7 @@ size_t CgalEdgeCollapse::run() {
     return size_t(SMS::edge_collapse(sm, Exhaust{}, CGAL::parameters::get_cost(gh.get_cost()).get_placement(placement)));
 }
 
+template <>
 size_t CgalEdgeCollapse::faces() const { return impl_->work.number_of_faces(); }
 
 // ---- OpenMesh -----------------------------------------------------------------------------------
@@ -87,11 +89,13 @@ using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
 }  // namespace
 
+template <>
 struct OpenMeshDecimater::Impl {
     OmMesh pristine, work;
 };
 
-OpenMeshDecimater::OpenMeshDecimater(const pmtok::QuantizedMesh& mesh) : impl_(std::make_unique<Impl>()) {
+template <>
+OpenMeshDecimater::PeerCollapse(const pmtok::QuantizedMesh& mesh) : impl_(std::make_unique<Impl>()) {
     OmMesh& m = impl_->pristine;
     m.reserve(mesh.positions.size(), mesh.faces.size() * 3 / 2 + 3, mesh.faces.size());
     std::vector<OmMesh::VertexHandle> vh;
@@ -101,9 +105,7 @@ OpenMeshDecimater::OpenMeshDecimater(const pmtok::QuantizedMesh& mesh) : impl_(s
         if (!m.add_face(vh[f[0]], vh[f[1]], vh[f[2]]).is_valid())
             throw std::runtime_error("OpenMesh refused a face");
 }
-OpenMeshDecimater::~OpenMeshDecimater() = default;
-OpenMeshDecimater::OpenMeshDecimater(OpenMeshDecimater&&) noexcept = default;
-
+template <>
 void OpenMeshDecimater::reset() {
     impl_->work = impl_->pristine;
     // Held here so the deleted flags outlive the decimater (which releases what it requested) and
@@ -111,6 +113,7 @@ void OpenMeshDecimater::reset() {
     impl_->work.request_face_status();
 }
 
+template <>
 size_t OpenMeshDecimater::run() {
     OmMesh& m = impl_->work;
     // Face normals for ModNormalFlippingT (it would compute them itself, noisily), the status
@@ -129,11 +132,22 @@ size_t OpenMeshDecimater::run() {
     return collapses;
 }
 
+template <>
 size_t OpenMeshDecimater::faces() const {
     size_t n = 0;
     for (auto f : impl_->work.faces()) n += !impl_->work.status(f).deleted();
     return n;
 }
+
+// ---- shared by both ---------------------------------------------------------------------------
+
+template <typename Library>
+PeerCollapse<Library>::~PeerCollapse() = default;
+template <typename Library>
+PeerCollapse<Library>::PeerCollapse(PeerCollapse&&) noexcept = default;
+
+template class PeerCollapse<CgalLibrary>;
+template class PeerCollapse<OpenMeshLibrary>;
 
 // ---- meshoptimizer ------------------------------------------------------------------------------
 

@@ -12,31 +12,14 @@
 
 namespace bench {
 
-// CGAL::Surface_mesh_simplification::edge_collapse on Surface_mesh<Simple_cartesian<double>::Point_3>:
-// GarlandHeckbert_plane_policies cost, placement = the endpoint (p0 or p1) of lower GH cost under the
-// merged quadric (ties: p0), a stop predicate that never stops, default visitor (no recording), no
-// Bounded_normal_change filter.
-class CgalEdgeCollapse {
+// A peer's simplification to exhaustion on that library's own mesh structure, built once from the
+// prepared mesh. reset() makes a fresh working copy (untimed), run() simplifies it.
+template <typename Library>
+class PeerCollapse {
 public:
-    explicit CgalEdgeCollapse(const pmtok::QuantizedMesh& mesh);
-    ~CgalEdgeCollapse();
-    CgalEdgeCollapse(CgalEdgeCollapse&&) noexcept;
-    void reset();
-    size_t run();  // collapses performed
-    size_t faces() const;  // live faces of the working copy
-
-private:
-    struct Impl;
-    std::unique_ptr<Impl> impl_;
-};
-
-// OpenMesh Decimater::DecimaterT with ModQuadricT (no error bound: unset_max_err) and
-// ModNormalFlippingT (default 90 degrees), decimate_to(0), on a TriMesh with double points.
-class OpenMeshDecimater {
-public:
-    explicit OpenMeshDecimater(const pmtok::QuantizedMesh& mesh);
-    ~OpenMeshDecimater();
-    OpenMeshDecimater(OpenMeshDecimater&&) noexcept;
+    explicit PeerCollapse(const pmtok::QuantizedMesh& mesh);
+    ~PeerCollapse();
+    PeerCollapse(PeerCollapse&&) noexcept;
     void reset();
     size_t run();          // collapses performed
     size_t faces() const;  // live faces of the working copy
@@ -45,6 +28,18 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// CGAL::Surface_mesh_simplification::edge_collapse on Surface_mesh<Simple_cartesian<double>::Point_3>:
+// GarlandHeckbert_plane_policies cost, placement = the endpoint (p0 or p1) of lower GH cost under the
+// merged quadric (ties: p0), a stop predicate that never stops, default visitor (no recording), no
+// Bounded_normal_change filter.
+struct CgalLibrary;
+using CgalEdgeCollapse = PeerCollapse<CgalLibrary>;
+
+// OpenMesh Decimater::DecimaterT with ModQuadricT (no error bound: unset_max_err) and
+// ModNormalFlippingT (default 90 degrees), decimate_to(0), on a TriMesh with double points.
+struct OpenMeshLibrary;
+using OpenMeshDecimater = PeerCollapse<OpenMeshLibrary>;
 
 // meshopt_simplify (meshoptimizer 0.18) with target_index_count 0 and target_error FLT_MAX, options 0
 // (no meshopt_SimplifyLockBorder: border vertices may then slide along the border, as pmtok's

@@ -55,6 +55,16 @@ inline Mesh icosphere(int levels) {
     return m;
 }
 
+// Quad (i, j) of an ni x nj grid as two triangles, row by row; id(i, j) numbers the grid's vertices.
+template <typename Id>
+void add_quads(Mesh& m, int ni, int nj, Id&& id) {
+    for (int i = 0; i < ni; ++i)
+        for (int j = 0; j < nj; ++j) {
+            m.faces.push_back({id(i, j), id(i, j + 1), id(i + 1, j)});
+            m.faces.push_back({id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)});
+        }
+}
+
 // A torus with nu x nv quads split in two: 2 nu nv faces, genus 1.
 inline Mesh torus(int nu, int nv, double R = 1.0, double r = 0.4) {
     Mesh m;
@@ -65,11 +75,7 @@ inline Mesh torus(int nu, int nv, double R = 1.0, double r = 0.4) {
             m.positions.push_back({(R + r * std::cos(v)) * std::cos(u), r * std::sin(v), (R + r * std::cos(v)) * std::sin(u)});
         }
     auto id = [&](int i, int j) { return uint32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            m.faces.push_back({id(i, j), id(i, j + 1), id(i + 1, j)});
-            m.faces.push_back({id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)});
-        }
+    add_quads(m, nu, nv, id);
     return m;
 }
 
@@ -82,11 +88,7 @@ inline Mesh grid(int n) {
             m.positions.push_back({x, 0.2 * std::sin(3 * x) * std::cos(2 * z), z});
         }
     auto id = [&](int i, int j) { return uint32_t(i * (n + 1) + j); };
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            m.faces.push_back({id(i, j), id(i, j + 1), id(i + 1, j)});
-            m.faces.push_back({id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)});
-        }
+    add_quads(m, n, n, id);
     return m;
 }
 

@@ -413,6 +413,16 @@ Vec3 world_transform(const Vec3& p) { return parent_transform(child_transform(p)
 const char* kParentMatrix = R"("matrix": [2,0,0,0, 0,1,0,0, 0,0,1,0, 10,0,-2,1])";
 const char* kChildTrs = R"("translation": [1,2,3], "rotation": [0,0,1,0], "scale": [0.5,0.5,0.5])";
 
+// `head` (a glTF document's opening up to its "images" or "meshes"), completed with the shared
+// buffer, views and accessors, and the @PARENT@ / @CHILD@ / @URI@ placeholders filled in.
+std::string finish_gltf_json(std::string head, const std::string& uri) {
+    head += kGltfViewsAndAccessors;
+    head += "}";
+    head = replace_all(head, "@PARENT@", kParentMatrix);
+    head = replace_all(head, "@CHILD@", kChildTrs);
+    return replace_all(head, "@URI@", uri);
+}
+
 // The box under the two-level hierarchy.
 std::string box_gltf_json(const std::string& uri) {
     std::string j = R"({
@@ -423,11 +433,7 @@ std::string box_gltf_json(const std::string& uri) {
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
   "images": [{"uri": "missing_texture.png"}],
 )";
-    j += kGltfViewsAndAccessors;
-    j += "}";
-    j = replace_all(j, "@PARENT@", kParentMatrix);
-    j = replace_all(j, "@CHILD@", kChildTrs);
-    return replace_all(j, "@URI@", uri);
+    return finish_gltf_json(j, uri);
 }
 
 std::string data_uri(const std::string& bin) {
@@ -696,11 +702,7 @@ std::string modes_gltf_json(const std::string& uri) {
     ]}
   ],
 )";
-    j += kGltfViewsAndAccessors;
-    j += "}";
-    j = replace_all(j, "@PARENT@", kParentMatrix);
-    j = replace_all(j, "@CHILD@", kChildTrs);
-    return replace_all(j, "@URI@", uri);
+    return finish_gltf_json(j, uri);
 }
 
 std::vector<CoordTriangle> modes_expected() {
