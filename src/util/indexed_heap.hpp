@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "util/huge_pages.hpp"
@@ -18,20 +19,21 @@ public:
 
     bool empty() const { return heap_.empty(); }
     bool contains(uint32_t id) const { return slot_[id] != kAbsent; }
-    uint32_t top() const { return heap_[0].id; }
+    uint32_t top() const { return heap_[0].id(); }
 
     // Inserts id or changes its priority.
     void set(uint32_t id, double priority) {
         uint32_t i = slot_[id];
         if (i == kAbsent) {
             i = uint32_t(heap_.size());
-            heap_.push_back({priority, id});
+            heap_.push_back(entry(priority, id));
             slot_[id] = i;
             up(i);
             return;
         }
-        const bool lower = Entry{priority, id} < heap_[i];
-        heap_[i].priority = priority;
+        const Entry e = entry(priority, id);
+        const bool lower = e < heap_[i];
+        heap_[i] = e;
         lower ? up(i) : down(i);
     }
 
@@ -43,30 +45,41 @@ public:
         heap_.pop_back();
         if (i == heap_.size()) return;
         heap_[i] = last;
-        slot_[last.id] = i;
+        slot_[last.id()] = i;
         up(i);
-        down(slot_[last.id]);
+        down(slot_[last.id()]);
     }
 
     // A hint that id's priority is set or removed soon: loads its slot.
     void prefetch_slot(uint32_t id) const { __builtin_prefetch(&slot_[id]); }
 
     uint32_t pop() {
-        const uint32_t id = heap_[0].id;
+        const uint32_t id = heap_[0].id();
         remove(id);
         return id;
     }
 
 private:
+    // The priority as an integer of the same order (the IEEE bits, sign-folded; -0 counted as +0,
+    // as double comparison does; priorities are never NaN), so that (priority, id) compares as one
+    // 128-bit number: no unpredictable branch when a sift picks the least of four children.
     struct Entry {
-        double priority;
-        uint32_t id;
-        bool operator<(const Entry& o) const { return priority != o.priority ? priority < o.priority : id < o.id; }
+        unsigned __int128 rank;  // key << 32 | id
+        uint32_t id() const { return uint32_t(rank); }
+        bool operator<(const Entry& o) const { return rank < o.rank; }
     };
+    static Entry entry(double priority, uint32_t id) {
+        constexpr uint64_t kSign = uint64_t(1) << 63;
+        uint64_t bits;
+        std::memcpy(&bits, &priority, sizeof bits);
+        if (bits == kSign) bits = 0;  // -0 as +0 (in integers, which no float option may fold)
+        const uint64_t key = bits & kSign ? ~bits : bits | kSign;
+        return {(static_cast<unsigned __int128>(key) << 32) | id};
+    }
 
     void place(uint32_t i, const Entry& e) {
         heap_[i] = e;
-        slot_[e.id] = i;
+        slot_[e.id()] = i;
     }
     void up(uint32_t i) {
         const Entry e = heap_[i];
@@ -90,11 +103,18 @@ private:
                 const char* grandchildren = reinterpret_cast<const char*>(&heap_[16 * i + 5]);
                 for (int line = 0; line < 5; ++line) __builtin_prefetch(grandchildren + 64 * line);
             }
+            // The least of the four children, without a branch: which one wins is a coin toss to the
+            // branch predictor.
             uint32_t best = first;
+            unsigned __int128 best_rank = heap_[first].rank;
             const uint32_t last = first + 4 < n ? first + 4 : n;
-            for (uint32_t c = first + 1; c < last; ++c)
-                if (heap_[c] < heap_[best]) best = c;
-            if (!(heap_[best] < e)) break;
+            for (uint32_t c = first + 1; c < last; ++c) {
+                const unsigned __int128 r = heap_[c].rank;
+                const bool less = r < best_rank;
+                best = less ? c : best;
+                best_rank = less ? r : best_rank;
+            }
+            if (!(best_rank < e.rank)) break;
             place(i, heap_[best]);
             i = best;
         }
