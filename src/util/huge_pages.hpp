@@ -28,7 +28,8 @@ size_t live_bytes();
 // The freed blocks kept for reuse: their bytes, and unmapping them all.
 size_t spare_bytes();
 void release_spares();
-// Called with +bytes / -bytes on every map / unmap (one observer per process; nullptr to remove).
+// Called with +bytes / -bytes (as mapped) on every allocate / deallocate, as live_bytes() moves; one
+// observer per process, nullptr to remove.
 // For memory probes that also count operator new.
 void set_observer(void (*observer)(std::ptrdiff_t delta));
 }  // namespace large_block

@@ -3,6 +3,7 @@
 // Ties break by id, which keeps the order deterministic.
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -61,14 +62,16 @@ public:
 
 private:
     // The priority as an integer of the same order (the IEEE bits, sign-folded; -0 counted as +0,
-    // as double comparison does; priorities are never NaN), so that (priority, id) compares as one
-    // 128-bit number: no unpredictable branch when a sift picks the least of four children.
+    // as double comparison does), so that (priority, id) compares as one 128-bit number: no
+    // unpredictable branch when a sift picks the least of four children. A NaN has no place in that
+    // order; the simplifier's costs are finite (quadrics of grid points).
     struct Entry {
         unsigned __int128 rank;  // key << 32 | id
         uint32_t id() const { return uint32_t(rank); }
         bool operator<(const Entry& o) const { return rank < o.rank; }
     };
     static Entry entry(double priority, uint32_t id) {
+        assert(priority == priority);  // not NaN
         constexpr uint64_t kSign = uint64_t(1) << 63;
         uint64_t bits;
         std::memcpy(&bits, &priority, sizeof bits);
@@ -97,12 +100,11 @@ private:
         while (true) {
             const uint32_t first = 4 * i + 1;
             if (first >= n) break;
-            // The grandchildren (16 entries, 5 lines) are asked for a level ahead: beyond the cached top
-            // of a large heap each level of a descent is a miss, and this overlaps two of them.
-            if (16 * i + 5 < n) {
-                const char* grandchildren = reinterpret_cast<const char*>(&heap_[16 * i + 5]);
-                for (int line = 0; line < 5; ++line) __builtin_prefetch(grandchildren + 64 * line);
-            }
+            // The grandchildren (16 entries from 16 i + 5, on at most 5 lines: one entry of each is
+            // named) are asked for a level ahead: beyond the cached top of a large heap each level of
+            // a descent is a miss, and this overlaps two of them.
+            for (const uint32_t k : {5u, 9u, 13u, 17u, 20u})
+                if (16 * i + k < n) __builtin_prefetch(&heap_[16 * i + k]);
             // The least of the four children, without a branch: which one wins is a coin toss to the
             // branch predictor.
             uint32_t best = first;
