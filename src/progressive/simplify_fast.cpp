@@ -46,7 +46,10 @@ public:
                 vertices_[u].q += bq, vertices_[v].q += bq;
             }
         }
-        for (uint32_t e = 0; e < m_.edges(); ++e) queue_.set(e, evaluate(e).cost);
+        for (uint32_t e = 0; e < m_.edges(); ++e) {
+            const uint32_t c = m_.edge_corner[e];
+            queue_.set(e, cost(vertex(c), vertex(next(c))));
+        }
     }
 
     ProgressiveMesh run(SimplifyReport& report) {
@@ -95,40 +98,39 @@ private:
     struct Edge {
         uint32_t s, t, ts, st;
     };
-    struct Priced {
-        double cost;
-        bool keep_source;  // of the edge's corner in m_.edge_corner
-    };
 
     static uint32_t next(uint32_t c) { return CornerMesh::next(c); }
     static uint32_t prev(uint32_t c) { return CornerMesh::prev(c); }
     uint32_t vertex(uint32_t c) const { return m_.corners[c].vertex; }
     const GridPoint& pos(uint32_t v) const { return vertices_[v].p; }
 
-    // The cost of the edge in its cheaper direction (the survivor keeps its own position). Not
-    // stored: a parked edge's ends have not changed since it was priced (or it would be in the
-    // queue), so pricing it again gives the same answer.
-    Priced evaluate(uint32_t e) const {
-        const uint32_t c = m_.edge_corner[e];
-        const Vertex &a = vertices_[vertex(c)], &b = vertices_[vertex(next(c))];
-        const Quadric q = a.q + b.q;
-        const double ca = q.evaluate(a.p), cb = q.evaluate(b.p);
-        const bool keep_a = ca != cb ? ca < cb : pack(a.p) < pack(b.p);
-        return {keep_a ? ca : cb, keep_a};
-    }
-    // The same cost from the two ends, when the caller knows them: the sum of quadrics commutes
-    // exactly and evaluate() keeps the smaller of the two costs (either one on a tie), so this
-    // equals evaluate(e).cost in either order of u and v, without the random read of edge_corner[e].
-    double cost(uint32_t u, uint32_t v) const {
+    // The merged quadric of edge u-v at u's position and at v's: the cost of the collapse that keeps
+    // u and of the one that keeps v (the survivor keeps its own position). The sum commutes exactly,
+    // so swapping u and v swaps the two costs and nothing else.
+    struct EndCosts {
+        double keep_u, keep_v;
+    };
+    EndCosts end_costs(uint32_t u, uint32_t v) const {
         const Vertex &a = vertices_[u], &b = vertices_[v];
         const Quadric q = a.q + b.q;
-        const double ca = q.evaluate(a.p), cb = q.evaluate(b.p);
-        return ca < cb ? ca : cb;
+        return {q.evaluate(a.p), q.evaluate(b.p)};
+    }
+    // The edge's priority: its cheaper direction's cost. Not stored: a parked edge's ends have not
+    // changed since it was priced (or it would be in the queue), so pricing it again gives the same
+    // answer. On a tie either cost will do (equal, or -0 and +0, which the heap orders alike).
+    double cost(uint32_t u, uint32_t v) const {
+        const EndCosts k = end_costs(u, v);
+        return k.keep_u < k.keep_v ? k.keep_u : k.keep_v;
+    }
+    // Whether the cheaper collapse keeps u; a tie goes to the smaller packed position.
+    bool keeps_first(uint32_t u, uint32_t v) const {
+        const EndCosts k = end_costs(u, v);
+        return k.keep_u != k.keep_v ? k.keep_u < k.keep_v : pack(pos(u)) < pack(pos(v));
     }
     Edge orient(uint32_t e) const {
         const uint32_t c = m_.edge_corner[e], o = m_.corners[c].opposite;
         const uint32_t a = vertex(c), b = vertex(next(c));
-        return evaluate(e).keep_source ? Edge{a, b, o, c} : Edge{b, a, c, o};
+        return keeps_first(a, b) ? Edge{a, b, o, c} : Edge{b, a, c, o};
     }
 
     // The next pop is most likely the top of now (a collapse seldom makes a cheaper edge): its

@@ -166,7 +166,7 @@ namespace pmtok {
 
 void advise_huge_pages(const void* data, size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    using large_block::kHuge;
     const uintptr_t begin = (uintptr_t(data) + kHuge - 1) & ~(kHuge - 1);
     const uintptr_t end = (uintptr_t(data) + bytes) & ~(kHuge - 1);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
