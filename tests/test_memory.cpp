@@ -98,7 +98,7 @@ TEST(LargeBlock, FreedBlocksAreReusedWithinTheSpareBudget) {
 }
 #endif
 
-TEST(LargeBlock, TheObserverSeesEveryMapAndUnmap) {
+TEST(LargeBlock, TheObserverSeesEveryAllocateAndDeallocate) {
     large_block::release_spares();
     g_observed = 0, g_calls = 0;
     large_block::set_observer(observe);
