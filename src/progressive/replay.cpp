@@ -5,7 +5,7 @@
 namespace pmtok {
 
 void CornerLists::reserve(size_t vertices, size_t corners) {
-    reserve_huge(spans_, vertices);
+    spans_.reserve(vertices);
     pool_.reserve(std::max(vertices << kMinLogCapacity, corners + corners / 2));
 }
 
@@ -54,7 +54,7 @@ void ReplayMesh::reserve(size_t vertices, size_t faces) {
     corners_.reserve(vertices, 3 * faces);
     index_.reserve(vertices);
     reserve_huge(faces_, faces);
-    reserve_huge(undo_, vertices > positions_.size() ? vertices - positions_.size() : 0);
+    undo_.reserve(undo_.size() + (vertices > positions_.size() ? vertices - positions_.size() : 0));  // one per split
 }
 
 void ReplayMesh::add_face(const Triangle& f) {

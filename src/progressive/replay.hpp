@@ -50,7 +50,7 @@ private:
     void grow(Span& span);  // moves a full block to one twice as big
     void release(const Span& span) { free_[span.log_capacity].push_back(span.begin); }
 
-    std::vector<Span> spans_;
+    HugeVector<Span> spans_;
     HugeVector<uint32_t> pool_;
     std::vector<uint32_t> free_[32];  // released blocks by log2 capacity
 };
@@ -124,7 +124,7 @@ private:
     std::vector<Triangle> faces_;
     CornerLists corners_;
     FlatMap64<uint32_t> index_;
-    std::vector<Undo> undo_;
+    HugeVector<Undo> undo_;
     mutable std::vector<Wedge> scratch_;
     mutable uint32_t scratch_vertex_ = kNil;  // whose wedges scratch_ holds; reset by every change
 };
