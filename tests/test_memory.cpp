@@ -2,9 +2,18 @@
 // face (pmtok/memory.hpp).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <new>
+#include <thread>
 #include <vector>
+
+#if defined(__linux__)
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#endif
 
 #include "generators.hpp"
 #include "pmtok/memory.hpp"
@@ -95,6 +104,42 @@ TEST(LargeBlock, FreedBlocksAreReusedWithinTheSpareBudget) {
     EXPECT_EQ(large_block::spare_bytes(), large_block::kSpareBytes);
     large_block::release_spares();
     EXPECT_EQ(large_block::spare_bytes(), 0u);
+}
+
+// A data loader forks workers from a process whose other threads may be encoding. A fork while
+// one of them holds the block list's lock must not leave the child's copy locked forever.
+TEST(LargeBlock, AChildForkedWhileAnotherThreadAllocatesCanAllocate) {
+    std::atomic<bool> stop{false};
+    std::thread churn([&] {
+        while (!stop.load(std::memory_order_relaxed)) large_block::deallocate(large_block::allocate(kTwoMiB), kTwoMiB);
+    });
+    int hung = 0, failed = 0;
+    for (int i = 0; i < 200 && hung == 0; ++i) {
+        const pid_t child = fork();
+        ASSERT_GE(child, 0);
+        if (child == 0) {
+            void* p = large_block::allocate(kTwoMiB);
+            static_cast<char*>(p)[kTwoMiB - 1] = 1;
+            large_block::deallocate(p, kTwoMiB);
+            _exit(0);
+        }
+        int status = 0;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (waitpid(child, &status, WNOHANG) == 0) {
+            if (std::chrono::steady_clock::now() > deadline) {
+                kill(child, SIGKILL);
+                waitpid(child, &status, 0);
+                ++hung;
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        if (!hung && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) ++failed;
+    }
+    stop = true;
+    churn.join();
+    EXPECT_EQ(hung, 0) << "a child deadlocked in allocate()";
+    EXPECT_EQ(failed, 0);
 }
 #endif
 

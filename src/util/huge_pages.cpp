@@ -7,6 +7,7 @@
 #include <mutex>
 
 #if defined(__linux__)
+#include <pthread.h>
 #include <sys/mman.h>
 #endif
 
@@ -46,8 +47,17 @@ struct Blocks {
     std::vector<Block> in_use, spare;
     size_t spare_bytes = 0;
 };
+Blocks* g_blocks = nullptr;
+// fork() copies only the forking thread: were another one inside allocate(), the child's copy of
+// the lock would stay taken forever. So a fork waits for the lock, as glibc's malloc does for its own.
+void lock_for_fork() { g_blocks->mutex.lock(); }
+void unlock_after_fork() { g_blocks->mutex.unlock(); }
 Blocks& blocks() {
-    static Blocks* b = new Blocks;  // never destroyed: vectors may be freed during static destruction
+    static Blocks* b = [] {
+        g_blocks = new Blocks;  // never destroyed: vectors may be freed during static destruction
+        pthread_atfork(lock_for_fork, unlock_after_fork, unlock_after_fork);
+        return g_blocks;
+    }();
     return *b;
 }
 
