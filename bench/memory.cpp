@@ -5,7 +5,7 @@
 //           the encode minus the live bytes before it;
 //   rss   — VmHWM after resetting it (/proc/self/clear_refs "5") right before the encode, minus
 //           VmRSS at that moment (after malloc_trim), as the kernel sees it.
-// Usage: pmtok_bench_memory [--mesh=ico8|torus1M|ico6|torus100k] [--engine=fast|cgal] [--bins=N]
+// Usage: pmtok_bench_memory [--mesh=ico8|torus1M|ico6|torus100k|torus1k] [--engine=fast|cgal] [--bins=N]
 #include <malloc.h>
 
 #include <algorithm>
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
         else if (a.rfind("--engine=", 0) == 0) engine_name = a.substr(9);
         else if (a.rfind("--bins=", 0) == 0) bins = uint32_t(std::stoul(a.substr(7)));
         else {
-            std::fprintf(stderr, "usage: %s [--mesh=ico8|torus1M|ico6|torus100k] [--engine=fast|cgal] [--bins=N]\n",
+            std::fprintf(stderr, "usage: %s [--mesh=ico8|torus1M|ico6|torus100k|torus1k] [--engine=fast|cgal] [--bins=N]\n",
                          argv[0]);
             return 2;
         }
@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
     else if (mesh_name == "ico6") soup = pmtok::gen::icosphere(6);
     else if (mesh_name == "torus1M") soup = pmtok::gen::torus(1000, 500);
     else if (mesh_name == "torus100k") soup = pmtok::gen::torus(250, 200);
+    else if (mesh_name == "torus1k") soup = pmtok::gen::torus(25, 20);
     else {
         std::fprintf(stderr, "unknown mesh %s\n", mesh_name.c_str());
         return 2;
