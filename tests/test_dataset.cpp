@@ -6,6 +6,13 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#endif
 
 #include "generators.hpp"
 #include "pmtok/dataset.hpp"
@@ -143,10 +150,15 @@ TEST_F(Dataset, ResumeAfterACrashGivesTheSameBytes) {
     EXPECT_FALSE(second.interrupted);
     EXPECT_EQ(second.shards_reused, 1u);
     EXPECT_EQ(files(root / "clean"), files(root / "resumed"));
-    // Other options in the same directory are refused rather than mixed in.
+    // Other options in the same directory are refused rather than mixed in, and the refused run
+    // leaves the files there alone (a temporary may be a live run's).
+    std::ofstream(root / "resumed" / "tokens-00009.npy.tmp-77") << "another run's";
     DatasetOptions other = options();
     other.bins = 256;
     EXPECT_THROW(build_dataset(inputs, (root / "resumed").string(), other), Error);
+    EXPECT_TRUE(fs::exists(root / "resumed" / "tokens-00009.npy.tmp-77"));
+    build_dataset(inputs, (root / "resumed").string(), options());  // this job's own leftovers go
+    EXPECT_FALSE(fs::exists(root / "resumed" / "tokens-00009.npy.tmp-77"));
     // So is a run made by another pmtok version, whose sequences may differ.
     const fs::path run = root / "resumed" / "run.json";
     Json identity = Json::parse(std::ifstream(run));
@@ -189,3 +201,64 @@ TEST_F(Dataset, FaceLimitSkipsAndTokenLimitTruncates) {
         }
     EXPECT_GE(s.truncated, 1u);
 }
+
+// File names are bytes; the manifest is JSON (UTF-8). A name that is not UTF-8 must not stop a run.
+TEST_F(Dataset, AFileNameThatIsNotUtf8IsRecordedWithAReplacementCharacter) {
+    const fs::path odd = root / "in" / "caf\xe9.obj";
+    fs::copy_file(inputs[0], odd);
+    const DatasetSummary s = build_dataset({odd.string(), inputs[1]}, (root / "odd").string(), options());
+    EXPECT_EQ(s.status.at("ok"), 2u);
+    const std::vector<Json> lines = manifest(root / "odd");
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[0]["input"], (root / "in").string() + "/caf\xef\xbf\xbd.obj");  // U+FFFD
+    EXPECT_EQ(lines[0]["tokens"], encode_file(inputs[0]).tokens.size());
+}
+
+// An exception from the progress callback (or anything else outside one mesh) reaches the caller
+// from whichever thread it was thrown in, instead of terminating the process.
+TEST_F(Dataset, AnExceptionFromTheProgressCallbackReachesTheCaller) {
+    size_t calls = 0;
+    auto progress = [&](const DatasetProgress&) {
+        if (++calls == 2) throw std::runtime_error("stop here");
+    };
+    EXPECT_THROW(build_dataset(inputs, (root / "cb").string(), options(2), progress), std::runtime_error);
+    EXPECT_FALSE(fs::exists(root / "cb" / "manifest.jsonl"));
+}
+
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer cannot run under an address-space limit
+// A mesh too big for the memory there is becomes an error line (out_of_memory) and the run goes on.
+// The run happens in a child whose address space is capped a little above what it uses.
+TEST_F(Dataset, AMeshThatRunsOutOfMemoryIsAnErrorLineAndTheRunGoesOn) {
+    const std::string big = (root / "in" / "big.obj").string();
+    write_mesh(big, gen::icosphere(7));  // 328k faces: well over the cap below to prepare and encode
+    const std::vector<std::string> two = {big, inputs[0]};
+    const std::string out = (root / "oom").string();
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        std::ifstream status("/proc/self/status");
+        long long vm_kb = 0;
+        for (std::string key; status >> key;)
+            if (key == "VmSize:") status >> vm_kb;
+        const rlim_t cap = rlim_t(vm_kb + 24 * 1024) * 1024;
+        const rlimit limit{cap, cap};
+        if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(3);
+        try {
+            const DatasetSummary s = build_dataset(two, out, options());
+            _exit(s.reasons.count("out_of_memory") == 1 && s.status.count("ok") == 1 ? 0 : 1);
+        } catch (...) {
+            _exit(2);
+        }
+    }
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status)) << "the run died of signal " << WTERMSIG(status);
+    ASSERT_EQ(WEXITSTATUS(status), 0) << "1: not one out_of_memory line and one ok; 2: the run threw";
+    const std::vector<Json> lines = manifest(out);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[0]["status"], "error");
+    EXPECT_EQ(lines[0]["reason"], "out_of_memory");
+    EXPECT_EQ(lines[0]["detail"], big + ": out of memory");
+    EXPECT_EQ(lines[1]["status"], "ok");
+}
+#endif

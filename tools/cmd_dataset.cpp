@@ -63,6 +63,7 @@ int run_dataset(DatasetCommand& c) {
                     get(s.status, "error"), s.shards, s.shards_reused, s.tokens, c.out.c_str());
         for (const auto& [reason, n] : s.reasons) std::printf("  %-22s %zu\n", reason.c_str(), n);
     }
+    if (get(s.reasons, "verify_failed")) return kExitMismatch;
     return get(s.status, "error") ? kExitInput : kExitOk;
 }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -124,8 +125,19 @@ Outcome process(const std::string& path, uint32_t variant, const DatasetOptions&
         out.tokens.clear();
         j["detail"] = e.what();
         return finish("error", to_string(e.kind()));
+    } catch (const std::bad_alloc&) {  // one mesh too big for this machine: the run goes on
+        out.tokens.clear();
+        j["detail"] = path + ": out of memory";
+        return finish("error", "out_of_memory");
+    } catch (const std::exception& e) {
+        out.tokens.clear();
+        j["detail"] = path + ": internal error: " + e.what();
+        return finish("error", "internal");
     }
 }
+
+// A manifest line. Paths are bytes, JSON is UTF-8: bytes that are not UTF-8 become U+FFFD.
+std::string json_line(const Json& line) { return line.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
 
 // Everything that changes the output bytes; a rerun must match it to reuse shards.
 Json run_identity(const std::vector<std::string>& inputs, const DatasetOptions& o) {
@@ -190,8 +202,6 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (!fs::is_directory(out_dir)) io_error(out_dir, "cannot create the output directory");
-    for (const auto& entry : fs::directory_iterator(out_dir))  // leftovers of a killed run
-        if (entry.path().filename().string().find(".tmp-") != std::string::npos) fs::remove(entry.path(), ec);
 
     const Json identity = run_identity(inputs, o);
     const std::string run_path = (fs::path(out_dir) / "run.json").string();
@@ -208,6 +218,10 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     } else {
         write_file_atomically(run_path, identity.dump(2) + "\n");
     }
+    // Leftovers of a killed run of this very job (a refused run above must not touch them: they may
+    // belong to a live one).
+    for (const auto& entry : fs::directory_iterator(out_dir))
+        if (entry.path().filename().string().find(".tmp-") != std::string::npos) fs::remove(entry.path(), ec);
 
     std::vector<Unit> units;
     for (size_t i = o.slice; i < inputs.size(); i += o.slices)
@@ -243,16 +257,23 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
         } else {
             std::vector<Outcome> results(last - first);
             std::atomic<size_t> next{first};
+            std::exception_ptr failure;  // e.g. from `progress`: stops every worker, rethrown once joined
             auto worker = [&] {
-                for (size_t u; (u = next++) < last;) {
-                    Outcome r = process(inputs[units[u].input], units[u].variant, o, vocab);
+                try {
+                    for (size_t u; (u = next++) < last;) {
+                        Outcome r = process(inputs[units[u].input], units[u].variant, o, vocab);
+                        std::lock_guard<std::mutex> lock(mutex);
+                        ++prog.done;
+                        prog.rejected += r.line["status"] == "rejected";
+                        prog.errors += r.line["status"] == "error";
+                        prog.seconds = elapsed();
+                        if (progress) progress(prog);
+                        results[u - first] = std::move(r);
+                    }
+                } catch (...) {
                     std::lock_guard<std::mutex> lock(mutex);
-                    ++prog.done;
-                    prog.rejected += r.line["status"] == "rejected";
-                    prog.errors += r.line["status"] == "error";
-                    prog.seconds = elapsed();
-                    if (progress) progress(prog);
-                    results[u - first] = std::move(r);
+                    if (!failure) failure = std::current_exception();
+                    next = last;
                 }
             };
             const size_t threads = std::min<size_t>(std::max(1u, o.jobs), last - first);
@@ -260,6 +281,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
             for (size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
             worker();
             for (std::thread& t : pool) t.join();
+            if (failure) std::rethrow_exception(failure);
 
             std::vector<uint16_t> tokens;
             std::vector<uint64_t> offsets{0};
@@ -274,7 +296,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
                     r.line["index"] = nullptr;
                 }
                 count(summary, r.line);
-                part += r.line.dump() + "\n";
+                part += json_line(r.line);
             }
             write_file_atomically(tokens_path, npy_bytes_u16(tokens));
             write_file_atomically(offsets_path, npy_bytes_u64(offsets));
