@@ -16,6 +16,7 @@
 
 #include "generators.hpp"
 #include "test_support.hpp"
+#include "pmtok/decoder.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
 #include "pmtok/prepare.hpp"
@@ -239,6 +240,32 @@ TEST(Cli, DecodeLevels) {
     const size_t f = read_mesh(dir.file("f.obj")).faces.size();
     EXPECT_LE(f, 1000u);
     EXPECT_GE(f, 999u);  // each vsplit adds at most two faces
+    EXPECT_EQ(f, decode_max_faces(tf.tokens, tf.vocab, 1000).faces.size());
+    EXPECT_EQ(f10, decode_level(tf.tokens, tf.vocab, 10).faces.size());
+
+    // A coarse level of a sequence that does not decode is still an unreadable input: the whole
+    // file is checked, not only the part that is used.
+    auto write_txt = [&](const std::string& name, const std::vector<Token>& tokens) {
+        std::string text;
+        for (Token t : tokens) text += std::to_string(t) + " ";
+        spit(dir.file(name), text + "\n");
+    };
+    std::vector<Token> no_eos = tf.tokens;
+    no_eos.pop_back();
+    write_txt("no_eos.txt", no_eos);
+    std::vector<Token> garbage = tf.tokens;
+    garbage[garbage.size() - 2] = tf.vocab.bos;  // inside the last vsplit
+    write_txt("garbage.txt", garbage);
+    write_txt("whole.txt", tf.tokens);
+    const std::string bins = " --bins " + std::to_string(tf.vocab.bins);
+    ASSERT_EQ(pmtok_run(dir, "decode whole.txt --splits 2 -o w.obj" + bins).code, 0);
+    for (const char* file : {"no_eos.txt", "garbage.txt"})
+        for (const char* level : {"--splits 2", "--faces 10", ""}) {
+            const CliRun r = pmtok_run(dir, std::string("decode ") + file + " " + level + " -o x.obj" + bins);
+            EXPECT_EQ(r.code, 2) << file << " " << level;
+            EXPECT_NE(r.err.find("invalid token sequence"), std::string::npos) << r.err;
+            EXPECT_FALSE(fs::exists(dir.file("x.obj")));
+        }
 }
 
 TEST(Cli, ExitCodesForBadInputs) {

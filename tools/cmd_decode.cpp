@@ -1,4 +1,5 @@
 // pmtok decode: a token file back to a mesh, at the finest level or a coarser one.
+#include <algorithm>
 #include <memory>
 
 #include "common.hpp"
@@ -35,9 +36,20 @@ int run_decode(const DecodeCliOptions& o) {
                                       " bins; --bins applies only to txt and npy token files");
     QuantizedMesh mesh;
     try {
-        if (o.splits_opt->count() > 0) mesh = decode_level(file.tokens, file.vocab, o.splits);
-        else if (o.faces_opt->count() > 0) mesh = decode_max_faces(file.tokens, file.vocab, o.faces);
-        else mesh = reconstruct(decode(file.tokens, file.vocab));
+        // The whole sequence is checked even when a coarser level is asked for: a file that does
+        // not decode is an unreadable input, whatever part of it is used.
+        const ProgressiveMesh pm = decode(file.tokens, file.vocab);
+        size_t level = pm.splits.size();
+        if (o.splits_opt->count() > 0) level = std::min(level, o.splits);
+        if (o.faces_opt->count() > 0) {
+            size_t faces = pm.base.faces.size();
+            for (level = 0; level < pm.splits.size(); ++level) {
+                const size_t grown = faces + (pm.splits[level].is_boundary() ? 1 : 2);
+                if (grown > o.faces) break;
+                faces = grown;
+            }
+        }
+        mesh = reconstruct(pm, level);
     } catch (const Error& e) {
         throw Failure(kExitInput, with_path(o.input, std::string("invalid token sequence: ") + e.what()));
     }

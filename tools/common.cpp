@@ -267,9 +267,15 @@ MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options
             const VerifyResult v = verify_roundtrip(r.tokens, vocab, expected);
             o.status = v.exact ? MeshOutcome::Status::exact : MeshOutcome::Status::mismatch;
             if (!v.exact) o.reason = v.problem.empty() ? "the decoded mesh differs" : v.problem;
-        } catch (const std::exception& e) {
+        } catch (const Error& e) {  // our own sequence does not replay: that is a mismatch
             o.status = MeshOutcome::Status::mismatch;
             o.reason = e.what();
+        } catch (const std::bad_alloc&) {  // no verdict on the sequence
+            o.status = MeshOutcome::Status::error;
+            o.reason = path + ": out of memory while verifying";
+        } catch (const std::exception& e) {
+            o.status = MeshOutcome::Status::error;
+            o.reason = path + ": internal error while verifying: " + e.what();
         }
     }
     finish();

@@ -44,10 +44,13 @@ struct FeedResult {
     bool ok() const { return error == DecodeError::none; }
 };
 
+// One decoder per sequence, used by one thread at a time: even its const calls (allowed, accepts)
+// update internal caches. Decoders are independent of each other.
 class Decoder {
 public:
     enum class Phase { start, base, splits, done };
 
+    // Throws pmtok::Error(invalid_argument) for an invalid vocabulary (see Vocabulary::validate).
     explicit Decoder(const Vocabulary& vocab = Vocabulary{}, DecoderOptions options = {});
     ~Decoder();
     Decoder(Decoder&&) noexcept;
@@ -85,12 +88,14 @@ private:
 };
 
 // Decodes a whole sequence (which must end with <eos>). Throws pmtok::Error(invalid_sequence) with
-// the token position and reason.
+// the token position and reason. All three functions throw invalid_argument for an invalid vocabulary.
 ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab = Vocabulary{},
                        DecoderOptions options = {});
-// The mesh after `splits` vsplits (all when larger than the sequence has).
+// The mesh after `splits` vsplits (all when larger than the sequence has). Reads, and so checks, the
+// tokens only up to that level: what follows may be anything (call decode() to check a whole file).
 QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t splits);
-// The finest level whose face count is at most max_faces (M0 if even M0 is larger).
+// The finest level whose face count is at most max_faces (M0 if even M0 is larger). Checks the tokens
+// only up to that level and the next vsplit's l and r slots, as decode_level does.
 QuantizedMesh decode_max_faces(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_faces);
 
 }  // namespace pmtok
