@@ -59,5 +59,23 @@ TEST(AtomicFile, FailuresNameThePathAndLeaveNothing) {
     EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"a_directory"}));
 }
 
+// A final name of the longest legal length still gets a legal temporary: a prefix of it is kept.
+TEST(AtomicFile, ANameOfTheLongestLegalLengthCanBeWritten) {
+    TempDir dir;
+    for (const size_t length : {240u, 255u}) {
+        const std::string name(length, 'n');
+        const std::string tmp = temporary_path_for(dir.file(name));
+        const std::string tmp_name = fs::path(tmp).filename().string();
+        EXPECT_LE(tmp_name.size(), 255u);
+        EXPECT_EQ(fs::path(tmp).parent_path(), dir.path());
+        EXPECT_NE(tmp_name.find(".tmp-"), std::string::npos);  // what a dataset run clears after a crash
+        write_file_atomically(dir.file(name), "long");
+        EXPECT_EQ(slurp(dir.file(name)), "long");
+    }
+    EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{std::string(240, 'n'), std::string(255, 'n')}));
+    EXPECT_NE(temporary_path_for("x"), temporary_path_for("x"));  // never one temporary for two writers
+    EXPECT_EQ(temporary_path_for("x").rfind("x.tmp-", 0), 0u);    // a bare name stays in the directory
+}
+
 }  // namespace
 }  // namespace pmtok

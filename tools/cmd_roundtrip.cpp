@@ -1,5 +1,4 @@
 // pmtok roundtrip: encode every mesh, decode the tokens, and check the result is the input exactly.
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <memory>
 
 #include "common.hpp"
+#include "util/atomic_file.hpp"
 #include "pmtok/error.hpp"
 
 namespace pmtok::cli {
@@ -52,10 +52,7 @@ int run_roundtrip(const RoundtripOptions& o) {
     std::ofstream report;
     std::string report_temp;
     if (!o.report.empty()) {
-        const fs::path target(o.report);
-        report_temp = (target.parent_path() / ("." + target.filename().string() + ".tmp-" +
-                                               std::to_string(::getpid())))
-                          .string();
+        report_temp = temporary_path_for(o.report);
         report.open(report_temp, std::ios::trunc);
         if (!report) throw Failure(kExitInput, o.report + ": cannot open the report file for writing");
     }

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -31,13 +32,21 @@ bool write_all(int fd, const char* p, size_t n) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& bytes) {
+std::string temporary_path_for(const std::string& path) {
     static std::atomic<unsigned long> counter{0};
+    // Unique per process and call, so that threads and concurrent runs never share a temporary.
+    const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    constexpr size_t kNameMax = 255;  // bytes per path component on Linux file systems
+    const size_t slash = path.rfind('/');
+    const size_t name = slash == std::string::npos ? 0 : slash + 1;
+    return path.substr(0, name + std::min(path.size() - name, kNameMax - suffix.size())) + suffix;
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
     std::string tmp;
     int fd = -1;
-    // Unique per process and call, so that threads and concurrent runs never share a temporary.
     for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+        tmp = temporary_path_for(path);
         fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);  // 0666 minus the umask
         if (fd < 0 && errno != EEXIST) break;
     }

@@ -5,7 +5,12 @@
 
 namespace pmtok {
 
-// Writes `bytes` to a new temporary file next to `path` (named path + ".tmp-<pid>-<n>"), flushes it
+// A name for a temporary file next to `path`: path + ".tmp-<pid>-<n>", <n> counting calls in this
+// process. When that would be longer than a file name may be (255 bytes), only a prefix of path's
+// last component is kept, so a legal final name always has a legal temporary.
+std::string temporary_path_for(const std::string& path);
+
+// Writes `bytes` to a new temporary file next to `path` (temporary_path_for), flushes it
 // to the disk (fsync), then renames it over `path`: readers, and the file system after a crash,
 // see the old file or the complete new one, never a part. On failure the temporary file is removed
 // and Error(io) is thrown, naming `path` and the reason.
