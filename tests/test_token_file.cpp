@@ -260,6 +260,8 @@ TEST(TokenFile, OutOfVocabularyIsNotAReadError) {
     // 60000 is no token of a 128-bin vocabulary, but reporting that is the decoder's job.
     EXPECT_EQ(parse_token_file("1 60000 2\n", "t.txt").tokens, (std::vector<Token>{1, 60000, 2}));
     EXPECT_EQ(parse_token_file("1 65535 2\n", "t.txt").tokens, (std::vector<Token>{1, 65535, 2}));
+    // Decimal with leading zeros is still the number it spells.
+    EXPECT_EQ(parse_token_file("0001 000000065535 02\n", "t.txt").tokens, (std::vector<Token>{1, 65535, 2}));
 }
 
 TEST(TokenFile, MalformedTxt) {
@@ -268,6 +270,7 @@ TEST(TokenFile, MalformedTxt) {
     expect_parse_error("1 -1 2", "'-1'");
     expect_parse_error("1 +1 2", "'+1'");
     expect_parse_error("1 65536 2", "65536 exceeds 65535");
+    expect_parse_error("1 0065536 2", "0065536 exceeds 65535");
     expect_parse_error("1 99999999999999999999999 2", "exceeds 65535");
     expect_parse_error("1,2,3", "not a non-negative integer");
     expect_parse_error("[1, 2, 3]", "not a non-negative integer");

@@ -325,9 +325,13 @@ std::vector<Token> parse_txt(const std::string& bytes, const std::string& name) 
             const std::string shown = word.size() > 20 ? word.substr(0, 20) + "..." : word;
             fail(ErrorKind::parse, name, where() + " '" + shown + "' is not a non-negative integer");
         }
-        if (word.size() > 5 || std::stoul(word) > 65535)
-            fail(ErrorKind::parse, name, where() + " " + word + " exceeds 65535");
-        tokens.push_back(Token(std::stoul(word)));
+        uint32_t value = 0;  // leading zeros are fine; the check runs as digits come, so length cannot overflow
+        for (char c : word)
+            if ((value = value * 10 + uint32_t(c - '0')) > 65535) {
+                const std::string shown = word.size() > 20 ? word.substr(0, 20) + "..." : word;
+                fail(ErrorKind::parse, name, where() + " " + shown + " exceeds 65535");
+            }
+        tokens.push_back(Token(value));
     }
     if (tokens.empty()) fail(ErrorKind::parse, name, "no tokens in the file");
     return tokens;
