@@ -67,6 +67,27 @@ TEST(Quantize, BinsOutOfRangeThrow) {
     EXPECT_NO_THROW(prepare(gen::octahedron(), {2}));
 }
 
+// clean() takes a mesh already on a grid: the grid must be a valid one and hold every position.
+TEST(Clean, AMeshOffItsGridIsAnInvalidArgument) {
+    QuantizedMesh m = prepare(gen::octahedron(), {16}).mesh;
+    ASSERT_TRUE(clean(m).accepted());
+    auto expect_invalid = [](const QuantizedMesh& bad, const std::string& reason) {
+        try {
+            clean(bad);
+            FAIL() << "accepted: " << reason;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::invalid_argument);
+            EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+        }
+    };
+    QuantizedMesh no_grid = m;
+    no_grid.bins = 0;
+    expect_invalid(no_grid, "bins must be in [2, 65531], got 0");
+    QuantizedMesh outside = m;
+    outside.positions[2][0] = 16;
+    expect_invalid(outside, "vertex 2 has coordinate 16, outside the grid of 16 bins");
+}
+
 TEST(Prepare, OctahedronIsAcceptedWithItsTopology) {
     const Prepared p = prepare(gen::octahedron());
     ASSERT_TRUE(p.accepted()) << p.detail;

@@ -180,6 +180,18 @@ TEST(Roundtrip, OtherVocabularyAndBins) {
     const std::vector<Token> tokens = serialize(pm, v);
     EXPECT_TRUE(same_mesh(reconstruct(decode(tokens, v)), reconstruct(pm)));
     EXPECT_THROW(serialize(pm, Vocabulary{}), Error);  // bins disagree
+
+    // A coordinate off the grid would become another token's id: refused, not written.
+    ProgressiveMesh off = pm;
+    off.splits.back().t[1] = 1024;
+    try {
+        serialize(off, v);
+        FAIL() << "a coordinate of 1024 with 1024 bins was serialized";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::invalid_argument);
+        EXPECT_NE(std::string(e.what()).find("coordinate 1024 is outside the grid of 1024 bins"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(Roundtrip, VerifyHelperDetectsAMismatch) {

@@ -29,7 +29,8 @@ Mesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 
 // Writes a mesh; the format follows the extension (.obj .ply .off .stl .glb). PLY and STL are written
 // binary little-endian. The file appears only when complete (written to a temporary name, renamed).
-// Throws pmtok::Error (kind io) on failure, or invalid_argument for an unknown extension.
+// Throws pmtok::Error (kind io) on failure, or invalid_argument for an unknown extension (or .gltf:
+// write .glb), a face index outside the positions, or more than 2^32 - 1 positions.
 void write_mesh(const std::string& path, const Mesh& mesh);
 
 }  // namespace pmtok

@@ -52,7 +52,9 @@ struct VerifyResult {
 
 // Decodes `tokens` through the Decoder state machine, checks that every level is a valid oriented
 // manifold with unique positions (when check_levels) and that the finest level equals `expected`.
-// With a truncated sequence, pass the mesh at the truncated level as `expected`.
+// With a truncated sequence, pass the mesh at the truncated level as `expected`. A sequence that does
+// not decode is a result (exact false, the problem says which token); throws only
+// pmtok::Error(invalid_argument) for an invalid vocabulary.
 VerifyResult verify_roundtrip(const std::vector<Token>& tokens, const Vocabulary& vocab,
                               const QuantizedMesh& expected, bool check_levels = true);
 

@@ -108,14 +108,17 @@ struct Prepared {
 // rejection in the result, not an exception.
 Prepared prepare(const Mesh& mesh, const PrepareOptions& options = {});
 
-// The cleaning and validation steps alone, for a mesh already on the grid. The input's faces must
-// index its positions. Duplicate positions are merged; the result has unique positions, no unused
-// vertices, and (when accepted) consistently oriented manifold faces. Uses options.repair and
-// options.repair_max only.
+// The cleaning and validation steps alone, for a mesh already on the grid. Duplicate positions are
+// merged; the result has unique positions, no unused vertices, and (when accepted) consistently
+// oriented manifold faces. Uses options.repair and options.repair_max only. Throws
+// pmtok::Error(invalid_argument) when mesh.bins is outside [kMinBins, kMaxBins], a coordinate is
+// not below mesh.bins, or a face index is outside the positions.
 Prepared clean(const QuantizedMesh& mesh, const PrepareOptions& options = {});
 
 // Checks without changing anything: unique positions, every index valid, no degenerate or repeated
 // face, manifold edges and vertices, consistent orientation. Returns none or the first problem found.
+// A face index outside the positions is a broken input rather than a finding: it throws
+// pmtok::Error(invalid_argument).
 Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail = nullptr);
 
 }  // namespace pmtok

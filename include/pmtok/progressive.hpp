@@ -80,7 +80,7 @@ public:
     // the split is invalid for the current mesh (the mesh is then unchanged).
     bool refine();
     bool coarsen();  // undoes the last split; false at level 0
-    void seek(size_t level);  // clamps to levels()
+    void seek(size_t level);  // clamps to levels(); throws like refine() (the mesh is then at the level before the bad split)
 
     // The current mesh. Vertices are numbered M0's first, then t of each split in order; faces are
     // oriented. Valid until the next step.
@@ -94,7 +94,8 @@ private:
     std::unique_ptr<State> state_;
 };
 
-// Replays every split; the finest mesh. Throws like LodCursor::refine.
+// The mesh at `level` (default: the finest). Throws like LodCursor's constructor (invalid_argument,
+// bad base) and refine() (invalid_sequence, bad split).
 QuantizedMesh reconstruct(const ProgressiveMesh& mesh, size_t level = size_t(-1));
 
 // Equality of two meshes as sets of oriented faces over positions (face order, vertex order and the

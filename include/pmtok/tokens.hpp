@@ -68,6 +68,8 @@ QuantizedMesh canonical_base(const QuantizedMesh& base);
 
 // Serializes a progressive mesh. With max_tokens > 0 the sequence keeps M0 and the longest prefix of
 // whole vsplits that fits (including <eos>); throws pmtok::Error(too_long) when M0 alone does not fit.
+// Throws pmtok::Error(invalid_argument) when pm.base.bins differs from vocab.bins or a coordinate is
+// not below vocab.bins (its token would be another token's id).
 std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens = 0,
                              SequenceStats* stats = nullptr);
 

@@ -48,6 +48,23 @@ void check_indices(const std::vector<Triangle>& faces, size_t vertex_count) {
                                                              std::to_string(vertex_count));
 }
 
+void check_bins(uint32_t bins) {
+    if (bins < kMinBins || bins > kMaxBins)
+        throw Error(ErrorKind::invalid_argument, "bins must be in [" + std::to_string(kMinBins) + ", " +
+                                                     std::to_string(kMaxBins) + "], got " + std::to_string(bins));
+}
+
+// A grid mesh's positions must lie on its grid: every coordinate below bins.
+void check_on_grid(const QuantizedMesh& m) {
+    check_bins(m.bins);
+    for (size_t v = 0; v < m.positions.size(); ++v)
+        for (uint16_t c : m.positions[v])
+            if (c >= m.bins)
+                throw Error(ErrorKind::invalid_argument, "vertex " + std::to_string(v) + " has coordinate " +
+                                                             std::to_string(c) + ", outside the grid of " +
+                                                             std::to_string(m.bins) + " bins");
+}
+
 // Compacts vertices to those `faces` use, then validates and orients. On success the mesh and the
 // report's topology fields are set; otherwise out.detail says why. `out.mesh.positions` holds the
 // merged positions on entry.
@@ -88,6 +105,7 @@ Rejection finish(Prepared& out, std::vector<Triangle> faces) {
 }  // namespace
 
 Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
+    check_on_grid(in);
     check_indices(in.faces, in.positions.size());
     Prepared out;
     CleanReport& r = out.report;
@@ -171,10 +189,7 @@ Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
 }
 
 Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
-    if (options.bins < kMinBins || options.bins > kMaxBins)
-        throw Error(ErrorKind::invalid_argument, "bins must be in [" + std::to_string(kMinBins) + ", " +
-                                                     std::to_string(kMaxBins) + "], got " +
-                                                     std::to_string(options.bins));
+    check_bins(options.bins);
     check_indices(mesh.faces, mesh.positions.size());
     Prepared early;
     early.report.vertices_in = mesh.positions.size();

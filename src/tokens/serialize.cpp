@@ -88,7 +88,12 @@ std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab,
     std::vector<Token> out;
     reserve_huge(out, st.tokens);
     auto point = [&](const GridPoint& p) {
-        for (uint16_t c : p) out.push_back(vocab.coord(c));
+        for (uint16_t c : p) {
+            if (c >= vocab.bins)  // its id would be another token's, or none
+                throw Error(ErrorKind::invalid_argument, "coordinate " + std::to_string(c) +
+                                                             " is outside the grid of " + std::to_string(vocab.bins) + " bins");
+            out.push_back(vocab.coord(c));
+        }
     };
     out.push_back(vocab.bos);
     const QuantizedMesh base = canonical_base(pm.base);
