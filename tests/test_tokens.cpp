@@ -298,23 +298,55 @@ TEST(Mask, RandomWalksStayValidAndNeverStall) {
     }
 }
 
-TEST(Mask, ExactDuringARandomBaseMesh) {
-    std::mt19937 rng(7);
-    Decoder d(Vocabulary::reference(4));  // few bins: many faces collide, exercising the edge checks
-    std::vector<Token> prefix;
-    ASSERT_TRUE(d.feed(bos).ok());
-    prefix.push_back(bos);
-    for (int step = 0; step < 400; ++step) {
-        const std::vector<uint64_t> mask = d.allowed();
-        std::vector<Token> choices;
-        for (Token t = 0; t < d.vocabulary().size(); ++t)
-            if (bit(mask, t) && t != sep) choices.push_back(t);
-        if (choices.empty()) break;
-        expect_mask_exact(d, prefix, step % 40 == 0);
-        const Token t = choices[rng() % choices.size()];
-        ASSERT_TRUE(d.feed(t).ok());
-        prefix.push_back(t);
+// Random M0s on tiny grids, where faces collide and the grid fills up: the mask stays exact, and a
+// face the mask lets start can always be finished (it never empties mid-face).
+TEST(Mask, ExactDuringARandomBaseMeshAndNeverStuckMidFace) {
+    for (uint32_t bins : {2u, 3u, 4u}) {
+        std::mt19937 rng(7 + bins);
+        Decoder d(Vocabulary::reference(bins));
+        std::vector<Token> prefix;
+        ASSERT_TRUE(d.feed(bos).ok());
+        prefix.push_back(bos);
+        size_t faces = 0, blocked = 0;
+        for (int step = 0; step < 600; ++step) {
+            const std::vector<uint64_t> mask = d.allowed();
+            std::vector<Token> choices;
+            for (Token t = 0; t < d.vocabulary().size(); ++t)
+                if (bit(mask, t) && t != sep) choices.push_back(t);
+            const bool face_boundary = (prefix.size() - 1) % 9 == 0;
+            if (choices.empty()) {
+                ASSERT_TRUE(face_boundary) << "stuck mid-face at token " << prefix.size() << ", bins " << bins;
+                break;  // the grid has no room for another face
+            }
+            expect_mask_exact(d, prefix, step % 40 == 0);
+            if (bins == 2)  // which refusals the crowded grid produces
+                for (uint16_t q = 0; q < bins; ++q) {
+                    Decoder probe = fed(prefix, Vocabulary::reference(bins));
+                    blocked += probe.feed(Vocabulary::reference(bins).coord(q)).error == DecodeError::base_face_blocked;
+                }
+            const Token t = choices[rng() % choices.size()];
+            ASSERT_TRUE(d.feed(t).ok());
+            prefix.push_back(t);
+            faces += (prefix.size() - 1) % 9 == 0;
+        }
+        EXPECT_GE(faces, bins == 2 ? 4u : 20u) << "the walk should fill the grid, bins " << bins;
+        if (bins == 2) {
+            EXPECT_GT(blocked, 0u) << "the walk never met a face that could not be finished";
+        }
     }
+}
+
+// The fuzzer's case: a second corner that makes a directed edge used before leaves no third corner,
+// so it is refused when it is read, not one coordinate later.
+TEST(Mask, ASecondCornerThatReusesADirectedEdgeIsRefused) {
+    Decoder d;
+    auto c = [](uint16_t q) { return Vocabulary{}.coord(q); };
+    ASSERT_TRUE(d.feed(bos).ok());
+    for (uint16_t q : {0, 0, 0, 1, 0, 0, 0, 1, 0}) ASSERT_TRUE(d.feed(c(q)).ok());  // A B C
+    for (uint16_t q : {0, 0, 0, 1, 0}) ASSERT_TRUE(d.feed(c(q)).ok());              // A, then B's x y
+    EXPECT_EQ(d.feed(c(0)).error, DecodeError::base_edge_conflict);                  // B again: A -> B used
+    EXPECT_FALSE(bit(d.allowed(), c(0)));
+    EXPECT_TRUE(d.feed(c(1)).ok());  // (1, 0, 1) is new
 }
 
 TEST(Malformed, RejectedWithReasonAndPosition) {

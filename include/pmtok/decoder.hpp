@@ -31,6 +31,8 @@ enum class DecodeError {
     t_occupied,          // ... only positions already taken
     grid_full,           // a vsplit cannot start: every grid position is taken
     eos_in_base,         // <eos> before <sep>: M0 is not finished (added last to keep the values)
+    base_face_blocked,   // no M0 face can be finished from this coordinate on (every completion repeats
+                         // a position or reuses a directed edge; only in a crowded grid)
 };
 const char* to_string(DecodeError error);
 

@@ -7,6 +7,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
+#include "decoder/base_builder.hpp"
 #include "progressive/replay.hpp"
 #include "util/flat_map.hpp"
 #include "util/huge_pages.hpp"
@@ -28,6 +29,7 @@ const char* to_string(DecodeError e) {
         case DecodeError::not_canonical: return "not_canonical";
         case DecodeError::eos_mid_split: return "eos_mid_split";
         case DecodeError::eos_in_base: return "eos_in_base";
+        case DecodeError::base_face_blocked: return "base_face_blocked";
         case DecodeError::s_not_vertex: return "s_not_vertex";
         case DecodeError::l_not_neighbor: return "l_not_neighbor";
         case DecodeError::r_not_neighbor: return "r_not_neighbor";
@@ -39,7 +41,6 @@ const char* to_string(DecodeError e) {
 
 namespace {
 constexpr uint32_t kNil = ReplayMesh::kNil;
-inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
 inline uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }
 }  // namespace
 
@@ -52,11 +53,8 @@ struct Decoder::State {
     int slot = 0;               // how many of them (a <nil> counts as a whole point: slot jumps by 3)
 
     // M0 under construction.
-    std::vector<GridPoint> base_positions;
-    FlatMap64<uint32_t> base_index;
-    std::vector<Triangle> base_faces;
-    FlatMap64<uint8_t> directed_edges;
-    FlatMap64<uint8_t> edge_faces;
+    BaseBuilder builder;
+    mutable std::vector<uint16_t> exceptions;  // fill(): the values mostly_ok() leaves to check()
     std::vector<uint16_t> base_coords;  // as received, for the canonical check
     mutable size_t validated_faces = size_t(-1);
     mutable DecodeError validated_verdict = DecodeError::none;
@@ -79,44 +77,36 @@ struct Decoder::State {
     size_t vocab_size;
     mutable uint32_t found = kNil;  // the vertex check() matched at slots 2, 5, 8; advance() reuses it
 
-    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o) {
+    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o), builder(v.bins) {
         vocab.validate();
         vocab_size = vocab.size();
     }
 
     // ---- M0 ----------------------------------------------------------------------------------
 
-    uint32_t base_vertex(const GridPoint& p) const {
-        const uint32_t* v = base_index.find(pack(p));
-        return v ? *v : kNil;
+    // The face being read: its corners so far, and which coordinate comes next.
+    void pending_face(GridPoint face[3]) const {
+        for (int i = 0; i < 9; ++i) face[i / 3][i % 3] = pending[i];
     }
-    GridPoint pending_point(int i) const { return {pending[3 * i], pending[3 * i + 1], pending[3 * i + 2]}; }
-
-    // The verdict on the coordinate that completes corner 2 or 3 of an M0 face.
-    DecodeError check_base_corner(uint16_t z) const {
-        if (slot == 5) {
-            const GridPoint b{pending[3], pending[4], z};
-            return b == pending_point(0) ? DecodeError::degenerate_face : DecodeError::none;
+    // The verdict on the next coordinate of an M0 face: a face the rules allow must still exist.
+    DecodeError check_base_coord(uint16_t value) const {
+        GridPoint face[3];
+        pending_face(face);
+        switch (builder.check(face, slot / 3, slot % 3, value)) {
+            case BaseBuilder::Verdict::ok: return DecodeError::none;
+            case BaseBuilder::Verdict::degenerate: return DecodeError::degenerate_face;
+            case BaseBuilder::Verdict::edge_conflict: return DecodeError::base_edge_conflict;
+            case BaseBuilder::Verdict::blocked: break;
         }
-        const GridPoint p0 = pending_point(0), p1 = pending_point(1), p2{pending[6], pending[7], z};
-        if (p2 == p0 || p2 == p1) return DecodeError::degenerate_face;
-        const uint32_t v[3] = {base_vertex(p0), base_vertex(p1), base_vertex(p2)};
-        for (int i = 0; i < 3; ++i) {
-            const uint32_t a = v[i], b = v[(i + 1) % 3];
-            if (a == kNil || b == kNil) continue;  // a new vertex: its edges are new
-            if (directed_edges.find(pair_key(a, b))) return DecodeError::base_edge_conflict;
-            if (const uint8_t* n = edge_faces.find(pair_key(std::min(a, b), std::max(a, b))); n && *n >= 2)
-                return DecodeError::base_edge_conflict;
-        }
-        return DecodeError::none;
+        return DecodeError::base_face_blocked;
     }
 
     DecodeError check_sep() const {
         if (slot != 0) return DecodeError::sep_mid_face;
-        if (base_faces.empty()) return DecodeError::empty_base;
-        if (validated_faces != base_faces.size()) {
-            validated_faces = base_faces.size();
-            const QuantizedMesh m{vocab.bins, base_positions, base_faces};
+        if (builder.faces().empty()) return DecodeError::empty_base;
+        if (validated_faces != builder.faces().size()) {
+            validated_faces = builder.faces().size();
+            const QuantizedMesh m{vocab.bins, builder.positions(), builder.faces()};
             validated_verdict = check_oriented_manifold(m) != Rejection::none ? DecodeError::invalid_base_mesh
                                                                               : DecodeError::none;
             if (validated_verdict == DecodeError::none && options.canonical_base) {
@@ -132,32 +122,14 @@ struct Decoder::State {
         return validated_verdict;
     }
 
-    void add_base_face() {
-        Triangle f;
-        for (int i = 0; i < 3; ++i) {
-            const GridPoint p = pending_point(i);
-            auto [id, fresh] = base_index.insert(pack(p), uint32_t(base_positions.size()));
-            if (fresh) base_positions.push_back(p);
-            f[i] = *id;
-        }
-        for (int i = 0; i < 3; ++i) {
-            const uint32_t a = f[i], b = f[(i + 1) % 3];
-            directed_edges.insert(pair_key(a, b), 1);
-            ++*edge_faces.insert(pair_key(std::min(a, b), std::max(a, b)), 0).first;
-        }
-        base_faces.push_back(f);
-    }
-
     void start_splits() {
-        base = QuantizedMesh{vocab.bins, base_positions, base_faces};
+        base = QuantizedMesh{vocab.bins, builder.positions(), builder.faces()};
         mesh = ReplayMesh(base);
         count_x.assign(vocab.bins, 0);
         ys_of.assign(vocab.bins, {});
-        for (const GridPoint& p : base_positions) add_count(p);
+        for (const GridPoint& p : base.positions) add_count(p);
         phase = Phase::splits;
-        // M0's bookkeeping is no longer needed.
-        directed_edges = FlatMap64<uint8_t>();
-        edge_faces = FlatMap64<uint8_t>();
+        builder = BaseBuilder();  // M0's bookkeeping is no longer needed
     }
 
     // ---- splits ------------------------------------------------------------------------------
@@ -250,8 +222,7 @@ struct Decoder::State {
                 if (t == vocab.sep) return check_sep();
                 if (t == vocab.eos) return DecodeError::eos_in_base;
                 if (!coord) return DecodeError::unexpected_token;
-                if (slot == 5 || slot == 8) return check_base_corner(vocab.value(t));
-                return DecodeError::none;
+                return check_base_coord(vocab.value(t));
             case Phase::splits:
                 if (t == vocab.eos) return slot == 0 ? DecodeError::none : DecodeError::eos_mid_split;
                 if (t == vocab.nil) {
@@ -273,7 +244,12 @@ struct Decoder::State {
                 if (t == vocab.sep) return start_splits();
                 base_coords.push_back(vocab.value(t));
                 pending[slot++] = vocab.value(t);
-                if (slot == 9) add_base_face(), slot = 0;
+                if (slot == 9) {
+                    GridPoint face[3];
+                    pending_face(face);
+                    builder.add_face(face);
+                    slot = 0;
+                }
                 return;
             case Phase::splits:
                 if (t == vocab.eos) {
@@ -355,6 +331,20 @@ struct Decoder::State {
         }
     }
 
+    void allow_base_coords(uint64_t* mask) const {
+        GridPoint face[3];
+        pending_face(face);
+        exceptions.clear();
+        if (builder.mostly_ok(face, slot / 3, slot % 3, exceptions)) {
+            allow_coords(mask);
+            for (uint16_t q : exceptions)
+                if (check_base_coord(q) != DecodeError::none) forbid(mask, vocab.coord(q));
+            return;
+        }
+        for (uint32_t q = 0; q < vocab.bins; ++q)
+            if (check_base_coord(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
+    }
+
     void fill(uint64_t* mask) const {
         std::fill(mask, mask + (vocab_size + 63) / 64, 0);
         switch (phase) {
@@ -362,10 +352,7 @@ struct Decoder::State {
             case Phase::start: allow(mask, vocab.bos); return;
             case Phase::base:
                 if (slot == 0 && check_sep() == DecodeError::none) allow(mask, vocab.sep);
-                if (slot != 5 && slot != 8) return allow_coords(mask);
-                for (uint32_t q = 0; q < vocab.bins; ++q)
-                    if (check_base_corner(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
-                return;
+                return allow_base_coords(mask);
             case Phase::splits: break;
         }
         switch (slot) {
@@ -430,7 +417,7 @@ const Vocabulary& Decoder::vocabulary() const { return state_->vocab; }
 QuantizedMesh Decoder::mesh() const {
     const State& s = *state_;
     if (s.phase == Phase::start || s.phase == Phase::base)
-        return QuantizedMesh{s.vocab.bins, s.base_positions, s.base_faces};
+        return QuantizedMesh{s.vocab.bins, s.builder.positions(), s.builder.faces()};
     return QuantizedMesh{s.vocab.bins, s.mesh.positions(), s.mesh.faces()};
 }
 

@@ -1,0 +1,104 @@
+#include "decoder/base_builder.hpp"
+
+#include <algorithm>
+
+namespace pmtok {
+
+namespace {
+inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+inline uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }
+bool same_prefix(const GridPoint& a, const GridPoint& b, int known) {
+    for (int i = 0; i < known; ++i)
+        if (a[i] != b[i]) return false;
+    return true;
+}
+}  // namespace
+
+// Directed edges are unique, so an edge with a free direction has at most one face: that one check
+// also keeps every edge to two faces.
+bool BaseBuilder::edge_free(uint32_t a, uint32_t b) const {
+    return a == kNil || b == kNil || !directed_edges_.find(pair_key(a, b));
+}
+
+bool BaseBuilder::corner_ok(const GridPoint face[3], int corner, Verdict* why) const {
+    auto fail = [&](Verdict v) {
+        if (why) *why = v;
+        return false;
+    };
+    if (corner == 0) return true;
+    for (int i = 0; i < corner; ++i)
+        if (face[i] == face[corner]) return fail(Verdict::degenerate);
+    const uint32_t v = vertex(face[corner]);
+    if (corner == 1) return edge_free(vertex(face[0]), v) || fail(Verdict::edge_conflict);
+    return (edge_free(vertex(face[1]), v) && edge_free(v, vertex(face[0]))) || fail(Verdict::edge_conflict);
+}
+
+uint64_t BaseBuilder::fresh(const GridPoint face[3], int corner, int known) const {
+    const GridPoint& p = face[corner];
+    uint64_t size = 1, existing = 0;
+    for (int i = known; i < 3; ++i) size *= bins_;
+    switch (known) {
+        case 0: existing = positions_.size(); break;
+        case 1: if (const uint32_t* n = plane_count_.find(p[0])) existing = *n; break;
+        case 2: if (const uint32_t* n = column_count_.find(xy_key(p[0], p[1]))) existing = *n; break;
+        default: existing = vertex(p) != kNil;
+    }
+    // Earlier corners of this face that are new positions take theirs too.
+    for (int i = 0; i < corner; ++i) existing += vertex(face[i]) == kNil && same_prefix(face[i], p, known);
+    return size - existing;
+}
+
+bool BaseBuilder::can_finish(GridPoint face[3], int corner, int known) const {
+    if (known == 3) return corner_ok(face, corner, nullptr) && (corner == 2 || can_finish(face, corner + 1, 0));
+    // A fresh position for this corner, and fresh ones for the corners after it.
+    if (fresh(face, corner, known) > 0 && fresh(face, corner, 0) >= uint64_t(3 - corner)) return true;
+    for (uint32_t value = 0; value < bins_; ++value) {  // a crowded region: search it
+        face[corner][known] = uint16_t(value);
+        if (can_finish(face, corner, known + 1)) return true;
+    }
+    return false;
+}
+
+BaseBuilder::Verdict BaseBuilder::check(GridPoint face[3], int corner, int known, uint16_t value) const {
+    face[corner][known] = value;
+    if (known + 1 < 3) return can_finish(face, corner, known + 1) ? Verdict::ok : Verdict::blocked;
+    Verdict why = Verdict::ok;
+    if (!corner_ok(face, corner, &why)) return why;
+    return corner == 2 || can_finish(face, corner + 1, 0) ? Verdict::ok : Verdict::blocked;
+}
+
+bool BaseBuilder::mostly_ok(const GridPoint face[3], int corner, int known, std::vector<uint16_t>& exceptions) const {
+    // Values whose region keeps a fresh position are ok when the grid has enough for the corners
+    // after this one. A region that is not listed as crowded has three or more positions free, so
+    // one is left whatever the earlier corners took; that needs regions of more than two positions.
+    if (fresh(face, corner, 0) < uint64_t(3 - corner)) return false;
+    if (known == 0) {
+        exceptions.insert(exceptions.end(), crowded_planes_.begin(), crowded_planes_.end());
+        return true;
+    }
+    if (known == 1 && bins_ > 2) {
+        for (const auto& [x, y] : crowded_columns_)
+            if (x == face[corner][0]) exceptions.push_back(y);
+        return true;
+    }
+    return false;  // the last coordinate: each value is one position to look up
+}
+
+void BaseBuilder::add_face(const GridPoint face[3]) {
+    Triangle f;
+    for (int i = 0; i < 3; ++i) {
+        const GridPoint& p = face[i];
+        auto [id, fresh_vertex] = index_.insert(pack(p), uint32_t(positions_.size()));
+        f[i] = *id;
+        if (!fresh_vertex) continue;
+        positions_.push_back(p);
+        const uint32_t in_plane = ++*plane_count_.insert(p[0], 0).first;
+        if (uint64_t(in_plane) + 2 == uint64_t(bins_) * bins_) crowded_planes_.push_back(p[0]);
+        const uint32_t in_column = ++*column_count_.insert(xy_key(p[0], p[1]), 0).first;
+        if (in_column + 2 == bins_) crowded_columns_.push_back({p[0], p[1]});
+    }
+    for (int i = 0; i < 3; ++i) directed_edges_.insert(pair_key(f[i], f[(i + 1) % 3]), 1);
+    faces_.push_back(f);
+}
+
+}  // namespace pmtok

@@ -1,0 +1,59 @@
+// M0 as the decoder reads it, face by face, and the rule that a face the mask lets start can always
+// be finished.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pmtok/types.hpp"
+#include "util/flat_map.hpp"
+
+namespace pmtok {
+
+class BaseBuilder {
+public:
+    static constexpr uint32_t kNil = ~uint32_t(0);
+    enum class Verdict { ok, degenerate, edge_conflict, blocked };
+
+    explicit BaseBuilder(uint32_t bins = 0) : bins_(bins) {}
+
+    const std::vector<GridPoint>& positions() const { return positions_; }
+    const std::vector<Triangle>& faces() const { return faces_; }
+    uint32_t vertex(const GridPoint& p) const {
+        const uint32_t* v = index_.find(pack(p));
+        return v ? *v : kNil;
+    }
+
+    // The verdict on coordinate `value` completing `known` coordinates of corner `corner` (0..2) of
+    // the next face, whose earlier corners are `face[0 .. corner)` and current corner's first
+    // coordinates `face[corner][0 .. known)`. ok means a whole face the rules allow still exists:
+    // three distinct positions, no directed edge used before, no edge with a third face.
+    Verdict check(GridPoint face[3], int corner, int known, uint16_t value) const;
+    // True when every value is ok at this point, which is the common case: the caller then needs
+    // check() only for the values in `exceptions` (appended; the others are ok).
+    bool mostly_ok(const GridPoint face[3], int corner, int known, std::vector<uint16_t>& exceptions) const;
+
+    void add_face(const GridPoint face[3]);
+
+private:
+    // A fresh position (no vertex, not a corner of this face) never conflicts: its edges are all new.
+    // So a face prefix can be finished when the rest can be fresh; only a crowded region is searched.
+    bool corner_ok(const GridPoint face[3], int corner, Verdict* why) const;
+    bool can_finish(GridPoint face[3], int corner, int known) const;
+    uint64_t fresh(const GridPoint face[3], int corner, int known) const;  // in the region of the prefix
+    uint64_t fresh_anywhere(const GridPoint face[3], int corners) const;
+    bool edge_free(uint32_t a, uint32_t b) const;
+
+    uint32_t bins_;
+    std::vector<GridPoint> positions_;
+    std::vector<Triangle> faces_;
+    FlatMap64<uint32_t> index_;           // position -> vertex
+    FlatMap64<uint8_t> directed_edges_;   // (a, b) of every face edge a -> b
+    FlatMap64<uint8_t> edge_faces_;       // (min, max) -> faces on the edge
+    FlatMap64<uint32_t> plane_count_;     // x -> vertices with that x
+    FlatMap64<uint32_t> column_count_;    // (x, y) -> vertices there
+    std::vector<uint16_t> crowded_planes_;                          // at most two positions free
+    std::vector<std::pair<uint16_t, uint16_t>> crowded_columns_;    // at most two positions free
+};
+
+}  // namespace pmtok
