@@ -811,6 +811,19 @@ TEST(IoGltf, BadFiles) {
     expect_read_error(ErrorKind::io, tmp.write("nobin.gltf", box_gltf_json(", \"uri\": \"nowhere.bin\"")));
     expect_read_error(ErrorKind::parse, tmp.write("json.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": ["));
     expect_read_error(ErrorKind::parse, tmp.write("empty.glb", ""));
+    // JSON nested deep enough to overflow a recursive parser's stack: refused before parsing, in a
+    // .gltf and in a GLB's JSON chunk. Brackets inside strings do not count.
+    const std::string deep = std::string(40000, '[') + std::string(40000, ']');
+    auto with_extras = [](const std::string& json, const std::string& extras) {
+        return replace_all(json, "\"scene\": 0,", "\"scene\": 0, \"extras\": " + extras + ",");
+    };
+    expect_read_error(ErrorKind::parse, tmp.write("deep.gltf", with_extras(box_gltf_json(data_uri(bin)), deep)),
+                      "nested deeper than 256 levels");
+    expect_read_error(ErrorKind::parse, tmp.write("deep.glb", make_glb(with_extras(box_gltf_json(""), deep), bin)),
+                      "nested deeper than 256 levels");
+    const std::string brackets = "\"" + std::string(1000, '[') + "\"";
+    EXPECT_EQ(pmtok::read_mesh(tmp.write("string.gltf", with_extras(box_gltf_json(data_uri(bin)), brackets))).faces.size(),
+              12u);
 }
 
 TEST(IoGltf, QuantizedAndSparsePositions) {

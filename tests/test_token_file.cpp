@@ -302,6 +302,18 @@ TEST(TokenFile, MalformedJson) {
     expect_parse_error(replaced("\"tokens\":" + std::to_string(f.tokens.size()), "\"tokens\":3"),
                        "stats.tokens is 3 but the file has");
     expect_parse_error("[1, 2, 3]", "not a non-negative integer");  // not an object: read as txt
+    // Deep enough to overflow a recursive parser's stack: refused before parsing, in the tokens and
+    // in the vocabulary.
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    expect_parse_error(replaced("\"tokens\": [", "\"tokens\": [" + deep + ", "), "nested deeper than 256 levels");
+    expect_parse_error(replaced("\"vocabulary\": {", "\"vocabulary\": {\"x\": " + deep + ", "), "nested deeper than 256 levels");
+    try {
+        Vocabulary::from_json("{\"bins\": " + deep + "}");
+        ADD_FAILURE() << "a deep vocabulary was parsed";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::parse);
+        EXPECT_NE(std::string(e.what()).find("nested deeper than 256 levels"), std::string::npos) << e.what();
+    }
 }
 
 TEST(TokenFile, MalformedNpy) {

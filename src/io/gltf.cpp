@@ -14,6 +14,7 @@
 #include <tiny_gltf.h>
 
 #include "io/formats.hpp"
+#include "util/json_depth.hpp"
 
 namespace pmtok::io {
 
@@ -553,6 +554,10 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
             parse_error(path, "GLB JSON chunk incomplete (file truncated)");
         }
     }
+    const std::string_view json =
+        binary ? data.substr(20, std::min<size_t>(load<uint32_t>(bytes + 12), data.size() - 20)) : data;
+    if (!json_depth_within(json))
+        parse_error(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     FsContext ctx;
     {
         size_t slash = path.find_last_of('/');
@@ -585,8 +590,6 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
     if (!ok) {
         // tinygltf rejects compressed primitives (their accessors have no buffer views) before the
         // extension lists can be looked at: name the extension instead of the symptom.
-        const std::string_view json =
-            binary ? data.substr(20, std::min<size_t>(load<uint32_t>(bytes + 12), data.size() - 20)) : data;
         for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"}) {
             if (json.find(ext) != std::string_view::npos) {
                 fail(ErrorKind::unsupported, path,

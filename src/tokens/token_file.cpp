@@ -17,6 +17,7 @@
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
 #include "util/atomic_file.hpp"
+#include "util/json_depth.hpp"
 
 namespace pmtok {
 
@@ -371,6 +372,8 @@ size_t get_count(const nlohmann::json& obj, const char* key, const std::string& 
 }
 
 TokenFile parse_json(const std::string& bytes, const std::string& name) {
+    if (!json_depth_within(bytes))
+        fail(ErrorKind::parse, name, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(bytes);

@@ -6,6 +6,7 @@
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/tokens.hpp"
+#include "util/json_depth.hpp"
 
 namespace pmtok {
 
@@ -55,6 +56,8 @@ std::string Vocabulary::to_json() const {
 }
 
 Vocabulary Vocabulary::from_json(const std::string& text) {
+    if (!json_depth_within(text))
+        throw Error(ErrorKind::parse, "vocabulary: JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
