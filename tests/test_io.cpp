@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -821,6 +822,19 @@ TEST(IoGltf, BadFiles) {
                       "nested deeper than 256 levels");
     expect_read_error(ErrorKind::parse, tmp.write("deep.glb", make_glb(with_extras(box_gltf_json(""), deep), bin)),
                       "nested deeper than 256 levels");
+    // A position accessor without a buffer view is all zeros and costs no bytes: a file must not make
+    // read_mesh build far more than it holds (the fuzzer's 450 KB GLB took 2 GB and 50 s). Here 8M
+    // vertices (192 MB) from a 450 KB file, and 100M from 4 bytes.
+    using Case = std::tuple<size_t, size_t, const char*>;  // vertices, file padding, reason
+    for (const auto& [count, padding, why] : {Case{8'000'000, 450'000, "more geometry than pmtok reads"},
+                                              Case{100'000'000, 4, "count 100000000 is too large"}}) {
+        const std::string zeros =
+            "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}], \"nodes\": [{\"mesh\": 0}],"
+            " \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0}, \"mode\": 5}]}],"
+            " \"accessors\": [{\"componentType\": 5126, \"count\": " + std::to_string(count) + ", \"type\": \"VEC3\"}],"
+            " \"buffers\": [{\"byteLength\": " + std::to_string(padding) + "}]}";
+        expect_read_error(ErrorKind::parse, tmp.write("zeros.glb", make_glb(zeros, std::string(padding, '\0'))), why);
+    }
     const std::string brackets = "\"" + std::string(1000, '[') + "\"";
     EXPECT_EQ(pmtok::read_mesh(tmp.write("string.gltf", with_extras(box_gltf_json(data_uri(bin)), brackets))).faces.size(),
               12u);

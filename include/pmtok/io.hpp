@@ -24,7 +24,9 @@ struct ReadReport {
 
 // Reads a triangle soup. Faces reference positions as stored (no merging happens here).
 // Throws pmtok::Error (kind io, parse or unsupported) whose message starts with the path and names
-// the problem. Never allocates more than the file can actually contain.
+// the problem. Never allocates more than the file can actually contain; for glTF, whose instancing
+// multiplies geometry and whose accessors without a buffer view (all zeros) cost no bytes, the mesh
+// read may take up to 64 times the input's bytes plus 64 MiB (else Error(parse)).
 Mesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 
 // Writes a mesh; the format follows the extension (.obj .ply .off .stl .glb). PLY and STL are written

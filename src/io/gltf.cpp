@@ -191,9 +191,10 @@ class GltfReader {
 public:
     GltfReader(const std::string& path, const tinygltf::Model& model, size_t input_bytes, ReadReport& report)
         : path_(path), model_(model), report_(report) {
-        // Instancing may multiply the geometry, but not without bound.
-        limit_ = 64 * uint64_t(input_bytes) + (uint64_t(1) << 20);
-        if (limit_ > UINT32_MAX) limit_ = UINT32_MAX;
+        // Instancing may multiply the geometry, but a small file must not describe gigabytes: an
+        // accessor without a buffer view is all zeros and costs no bytes at all. So the mesh read
+        // gets a byte budget: 64 times the input (32 copies of a file that is all geometry) plus 64 MiB.
+        budget_ = 64 * uint64_t(input_bytes) + (uint64_t(64) << 20);
     }
 
     Mesh read() {
@@ -310,7 +311,8 @@ private:
         const std::string who = accessor_name(index);
         View v;
         if (a.bufferView < 0) {
-            if (a.count > limit_) parse_error(path_, who + ": count " + std::to_string(a.count) + " is too large");
+            if (a.count > budget_ / sizeof(uint32_t))  // the least an element can become: one index
+                parse_error(path_, who + ": count " + std::to_string(a.count) + " is too large");
             return v;
         }
         size_t length = 0;
@@ -379,7 +381,8 @@ private:
         const size_t csz = size_t(component_size(ct));
         const size_t elem = 3 * csz;
         const View v = resolve(size_t(index), a, elem);
-        if (uint64_t(mesh_.positions.size()) + a.count > limit_) {
+        if (!fits(mesh_.positions.size() + a.count, mesh_.faces.size()) ||
+            uint64_t(mesh_.positions.size()) + a.count > UINT32_MAX) {
             parse_error(path_, "the scene instantiates more geometry than pmtok reads from one file");
         }
         const bool identity = world == kIdentity;  // the common case; keeps inf from spreading as NaN
@@ -444,7 +447,7 @@ private:
         }
         const size_t elem = size_t(component_size(ct));
         const View v = resolve(size_t(index), a, elem);
-        if (a.count > limit_) parse_error(path_, who + ": too many indices");
+        if (a.count > budget_ / sizeof(uint32_t)) parse_error(path_, who + ": too many indices");
         out.count_ = a.count;
         out.data_ = v.data;
         out.stride_ = v.stride;
@@ -491,7 +494,7 @@ private:
             const size_t count = append_positions(pos_it->second, world);
             const Indices idx = indices(prim, count);
             const size_t n = idx.size();
-            if (uint64_t(mesh_.faces.size()) + n > limit_) {
+            if (!fits(mesh_.positions.size(), mesh_.faces.size() + n)) {  // n indices: at most n faces (a strip)
                 parse_error(path_, "the scene instantiates more geometry than pmtok reads from one file");
             }
             auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
@@ -521,7 +524,10 @@ private:
     const std::string& path_;
     const tinygltf::Model& model_;
     ReadReport& report_;
-    uint64_t limit_;
+    uint64_t budget_;  // bytes the mesh read may take
+    bool fits(uint64_t positions, uint64_t faces) const {
+        return positions * sizeof(Vec3) + faces * sizeof(Triangle) <= budget_;
+    }
     std::vector<char> visited_;
     Mesh mesh_;
 };
@@ -601,8 +607,9 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
         }
         parse_error(path, "glTF parse failed: " + (err.empty() ? std::string("unknown error") : first_lines(err)));
     }
-    size_t input_bytes = data.size();
-    for (const auto& b : model.buffers) input_bytes += b.data.size();
+    size_t input_bytes = data.size();  // a GLB's own buffer is in it already; external ones are not
+    for (size_t i = 0; i < model.buffers.size(); ++i)
+        if (!(binary && i == 0 && model.buffers[i].uri.empty())) input_bytes += model.buffers[i].data.size();
     return GltfReader(path, model, input_bytes, report).read();
 }
 
