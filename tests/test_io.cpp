@@ -810,6 +810,16 @@ TEST(IoGltf, BadFiles) {
                       "cycle");
     // A missing external buffer is an io error; malformed JSON a parse error.
     expect_read_error(ErrorKind::io, tmp.write("nobin.gltf", box_gltf_json(", \"uri\": \"nowhere.bin\"")));
+    // Buffers are read from the glTF file's directory and below, never above it or by absolute path.
+    fs::create_directories(tmp.dir() / "model" / "buffers");
+    tmp.write("outside.bin", bin);
+    tmp.write("model/buffers/box.bin", bin);
+    auto with_uri = [](const std::string& uri) { return box_gltf_json(", \"uri\": \"" + uri + "\""); };
+    EXPECT_EQ(pmtok::read_mesh(tmp.write("model/below.gltf", with_uri("buffers/box.bin"))).faces.size(), 12u);
+    for (const std::string& uri : {std::string("../outside.bin"), std::string("buffers/../../outside.bin"),
+                                   tmp.path("outside.bin")})
+        expect_read_error(ErrorKind::unsupported, tmp.write("model/escape.gltf", with_uri(uri)),
+                          "outside the glTF file's directory");
     expect_read_error(ErrorKind::parse, tmp.write("json.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": ["));
     expect_read_error(ErrorKind::parse, tmp.write("empty.glb", ""));
     // JSON nested deep enough to overflow a recursive parser's stack: refused before parsing, in a

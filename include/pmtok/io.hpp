@@ -26,7 +26,9 @@ struct ReadReport {
 // Throws pmtok::Error (kind io, parse or unsupported) whose message starts with the path and names
 // the problem. Never allocates more than the file can actually contain; for glTF, whose instancing
 // multiplies geometry and whose accessors without a buffer view (all zeros) cost no bytes, the mesh
-// read may take up to 64 times the input's bytes plus 64 MiB (else Error(parse)).
+// read may take up to 64 times the input's bytes plus 64 MiB (else Error(parse)). A glTF file's
+// external buffers are read from its directory and below only (else Error(unsupported)); images are
+// never read.
 Mesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 
 // Writes a mesh; the format follows the extension (.obj .ply .off .stl .glb). PLY and STL are written

@@ -126,7 +126,20 @@ uint32_t unsigned_component(const unsigned char* p, int type) {
 // Things tinygltf's file system callbacks need: where the glTF file is, and what went wrong.
 struct FsContext {
     std::string base_dir;
+    std::string refused;  // a referenced file outside base_dir, which is not read
 };
+
+// Whether a relative path stays below its directory: not absolute, no ".." component. A dataset of
+// downloaded models must not make pmtok read the rest of the disk through buffer uris.
+bool stays_inside(std::string_view rest) {
+    if (!rest.empty() && rest[0] == '/') return false;
+    for (size_t start = 0; start <= rest.size();) {
+        const size_t end = std::min(rest.find('/', start), rest.size());
+        if (rest.substr(start, end - start) == "..") return false;
+        start = end + 1;
+    }
+    return true;
+}
 
 bool is_image_path(const std::string& p) {
     size_t dot = p.find_last_of('.');
@@ -138,9 +151,16 @@ bool is_image_path(const std::string& p) {
 }
 
 bool fs_file_exists(const std::string& abs, void* user) {
-    const auto* ctx = static_cast<const FsContext*>(user);
+    auto* ctx = static_cast<FsContext*>(user);
     // tinygltf also tries the current directory; only the glTF file's directory counts.
     if (!ctx->base_dir.empty() && abs.compare(0, ctx->base_dir.size(), ctx->base_dir) != 0) return false;
+    std::string_view rest(abs);
+    rest.remove_prefix(ctx->base_dir.size());
+    if (!ctx->base_dir.empty() && !rest.empty() && rest[0] == '/') rest.remove_prefix(1);
+    if (!stays_inside(rest)) {
+        ctx->refused = std::string(rest);
+        return false;
+    }
     struct stat st;
     return ::stat(abs.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
@@ -601,6 +621,10 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
                 fail(ErrorKind::unsupported, path,
                      std::string("uses extension ") + ext + " (compressed geometry is not supported)");
             }
+        }
+        if (!ctx.refused.empty()) {
+            fail(ErrorKind::unsupported, path,
+                 "refers to '" + ctx.refused + "', outside the glTF file's directory (not read)");
         }
         if (err.find("File not found") != std::string::npos || err.find("File read error") != std::string::npos) {
             fail(ErrorKind::io, path, "cannot read a referenced buffer: " + first_lines(err));
