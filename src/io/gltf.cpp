@@ -153,7 +153,8 @@ bool is_image_path(const std::string& p) {
 bool fs_file_exists(const std::string& abs, void* user) {
     auto* ctx = static_cast<FsContext*>(user);
     // tinygltf also tries the current directory; only the glTF file's directory counts.
-    if (!ctx->base_dir.empty() && abs.compare(0, ctx->base_dir.size(), ctx->base_dir) != 0) return false;
+    const size_t n = ctx->base_dir.size();
+    if (n > 0 && (abs.compare(0, n, ctx->base_dir) != 0 || (abs.size() > n && abs[n] != '/'))) return false;
     std::string_view rest(abs);
     rest.remove_prefix(ctx->base_dir.size());
     if (!ctx->base_dir.empty() && !rest.empty() && rest[0] == '/') rest.remove_prefix(1);
@@ -176,6 +177,12 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
     FILE* f = std::fopen(p.c_str(), "rb");
     if (!f) {
         if (err) *err += "cannot open " + p;
+        return false;
+    }
+    struct stat st;
+    if (::fstat(fileno(f), &st) != 0 || uint64_t(st.st_size) > UINT32_MAX) {  // as for the glTF file itself
+        if (err) *err += "read error on " + p + " (4 GiB or more)";
+        std::fclose(f);
         return false;
     }
     out->clear();
