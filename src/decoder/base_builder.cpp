@@ -40,7 +40,7 @@ uint64_t BaseBuilder::fresh(const GridPoint face[3], int corner, int known) cons
     switch (known) {
         case 0: existing = positions_.size(); break;
         case 1: if (const uint32_t* n = plane_count_.find(p[0])) existing = *n; break;
-        case 2: if (const uint32_t* n = column_count_.find(xy_key(p[0], p[1]))) existing = *n; break;
+        case 2: existing = column(p[0], p[1]).size(); break;
         default: existing = vertex(p) != kNil;
     }
     // Earlier corners of this face that are new positions take theirs too.
@@ -67,21 +67,42 @@ BaseBuilder::Verdict BaseBuilder::check(GridPoint face[3], int corner, int known
     return corner == 2 || can_finish(face, corner + 1, 0) ? Verdict::ok : Verdict::blocked;
 }
 
-bool BaseBuilder::mostly_ok(const GridPoint face[3], int corner, int known, std::vector<uint16_t>& exceptions) const {
+BaseBuilder::Default BaseBuilder::verdict_default(GridPoint face[3], int corner, int known,
+                                                 std::vector<uint16_t>& exceptions) const {
+    if (known == 2) {
+        // The positions of the column that are vertices or corners of this face are the exceptions;
+        // the rest are fresh, and a fresh position's verdict depends only on how many fresh positions
+        // there are (it has no edges and equals nothing), so one of them speaks for all.
+        const GridPoint& p = face[corner];
+        const std::vector<uint16_t>& zs = column(p[0], p[1]);
+        exceptions.insert(exceptions.end(), zs.begin(), zs.end());
+        for (int i = 0; i < corner; ++i)
+            if (face[i][0] == p[0] && face[i][1] == p[1]) exceptions.push_back(face[i][2]);
+        // The least z that is neither (the list may name a z twice: a corner that is a vertex).
+        std::sort(exceptions.begin(), exceptions.end());
+        uint32_t fresh_z = 0;
+        for (uint16_t z : exceptions) fresh_z += z == fresh_z;
+        if (fresh_z >= bins_) return Default::refused;  // no fresh position: the exceptions are all
+        return check(face, corner, 2, uint16_t(fresh_z)) == Verdict::ok ? Default::ok : Default::refused;
+    }
     // Values whose region keeps a fresh position are ok when the grid has enough for the corners
     // after this one. A region that is not listed as crowded has three or more positions free, so
     // one is left whatever the earlier corners took; that needs regions of more than two positions.
-    if (fresh(face, corner, 0) < uint64_t(3 - corner)) return false;
+    if (fresh(face, corner, 0) < uint64_t(3 - corner)) return Default::each;
     if (known == 0) {
         exceptions.insert(exceptions.end(), crowded_planes_.begin(), crowded_planes_.end());
-        return true;
+        return Default::ok;
     }
-    if (known == 1 && bins_ > 2) {
-        for (const auto& [x, y] : crowded_columns_)
-            if (x == face[corner][0]) exceptions.push_back(y);
-        return true;
-    }
-    return false;  // the last coordinate: each value is one position to look up
+    if (bins_ <= 2) return Default::each;
+    for (const auto& [x, y] : crowded_columns_)
+        if (x == face[corner][0]) exceptions.push_back(y);
+    return Default::ok;
+}
+
+const std::vector<uint16_t>& BaseBuilder::column(uint16_t x, uint16_t y) const {
+    static const std::vector<uint16_t> kEmpty;
+    const uint32_t* i = column_index_.find(xy_key(x, y));
+    return i ? column_zs_[*i] : kEmpty;
 }
 
 void BaseBuilder::add_face(const GridPoint face[3]) {
@@ -94,8 +115,11 @@ void BaseBuilder::add_face(const GridPoint face[3]) {
         positions_.push_back(p);
         const uint32_t in_plane = ++*plane_count_.insert(p[0], 0).first;
         if (uint64_t(in_plane) + 2 == uint64_t(bins_) * bins_) crowded_planes_.push_back(p[0]);
-        const uint32_t in_column = ++*column_count_.insert(xy_key(p[0], p[1]), 0).first;
-        if (in_column + 2 == bins_) crowded_columns_.push_back({p[0], p[1]});
+        const auto [column_at, new_column] = column_index_.insert(xy_key(p[0], p[1]), uint32_t(column_zs_.size()));
+        if (new_column) column_zs_.emplace_back();
+        std::vector<uint16_t>& zs = column_zs_[*column_at];
+        zs.push_back(p[2]);
+        if (zs.size() + 2 == bins_) crowded_columns_.push_back({p[0], p[1]});
     }
     for (int i = 0; i < 3; ++i) directed_edges_.insert(pair_key(f[i], f[(i + 1) % 3]), 1);
     faces_.push_back(f);

@@ -29,9 +29,11 @@ public:
     // coordinates `face[corner][0 .. known)`. ok means a whole face the rules allow still exists:
     // three distinct positions, no directed edge used before, no edge with a third face.
     Verdict check(GridPoint face[3], int corner, int known, uint16_t value) const;
-    // True when every value is ok at this point, which is the common case: the caller then needs
-    // check() only for the values in `exceptions` (appended; the others are ok).
-    bool mostly_ok(const GridPoint face[3], int corner, int known, std::vector<uint16_t>& exceptions) const;
+    // What check() says of every value at this point but those in `exceptions` (appended), so that
+    // a mask costs what the exceptions cost rather than `bins` checks: ok or refused, or `each` when
+    // every value must be checked (a nearly full grid).
+    enum class Default { each, ok, refused };
+    Default verdict_default(GridPoint face[3], int corner, int known, std::vector<uint16_t>& exceptions) const;
 
     void add_face(const GridPoint face[3]);
 
@@ -43,6 +45,7 @@ private:
     uint64_t fresh(const GridPoint face[3], int corner, int known) const;  // in the region of the prefix
     uint64_t fresh_anywhere(const GridPoint face[3], int corners) const;
     bool edge_free(uint32_t a, uint32_t b) const;
+    const std::vector<uint16_t>& column(uint16_t x, uint16_t y) const;  // z of the vertices at (x, y)
 
     uint32_t bins_;
     std::vector<GridPoint> positions_;
@@ -51,7 +54,8 @@ private:
     FlatMap64<uint8_t> directed_edges_;   // (a, b) of every face edge a -> b
     FlatMap64<uint8_t> edge_faces_;       // (min, max) -> faces on the edge
     FlatMap64<uint32_t> plane_count_;     // x -> vertices with that x
-    FlatMap64<uint32_t> column_count_;    // (x, y) -> vertices there
+    FlatMap64<uint32_t> column_index_;    // (x, y) -> its entry in column_zs_
+    std::vector<std::vector<uint16_t>> column_zs_;  // per (x, y) with vertices: their z
     std::vector<uint16_t> crowded_planes_;                          // at most two positions free
     std::vector<std::pair<uint16_t, uint16_t>> crowded_columns_;    // at most two positions free
 };

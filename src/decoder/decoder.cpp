@@ -335,14 +335,20 @@ struct Decoder::State {
         GridPoint face[3];
         pending_face(face);
         exceptions.clear();
-        if (builder.mostly_ok(face, slot / 3, slot % 3, exceptions)) {
-            allow_coords(mask);
-            for (uint16_t q : exceptions)
-                if (check_base_coord(q) != DecodeError::none) forbid(mask, vocab.coord(q));
-            return;
+        switch (builder.verdict_default(face, slot / 3, slot % 3, exceptions)) {
+            case BaseBuilder::Default::ok:
+                allow_coords(mask);
+                for (uint16_t q : exceptions)
+                    if (check_base_coord(q) != DecodeError::none) forbid(mask, vocab.coord(q));
+                return;
+            case BaseBuilder::Default::refused:
+                for (uint16_t q : exceptions)
+                    if (check_base_coord(q) == DecodeError::none) allow(mask, vocab.coord(q));
+                return;
+            case BaseBuilder::Default::each:
+                for (uint32_t q = 0; q < vocab.bins; ++q)
+                    if (check_base_coord(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
         }
-        for (uint32_t q = 0; q < vocab.bins; ++q)
-            if (check_base_coord(uint16_t(q)) == DecodeError::none) allow(mask, vocab.coord(uint16_t(q)));
     }
 
     void fill(uint64_t* mask) const {
