@@ -61,7 +61,8 @@ public:
     // Accepts the token or rejects it; a rejected token leaves the decoder unchanged.
     FeedResult feed(Token token);
     // Sets bit t (word t / 64, bit t % 64) of `mask` exactly when feed(t) would accept t now; `mask`
-    // has (vocab.size() + 63) / 64 words. Every accepted vsplit prefix can be completed.
+    // has (vocab.size() + 63) / 64 words. Every accepted vsplit prefix, and every accepted M0 face
+    // prefix, can be completed (docs/format.md).
     void allowed(uint64_t* mask) const;
     std::vector<uint64_t> allowed() const;
     bool accepts(Token token) const;  // feed's verdict without feeding
