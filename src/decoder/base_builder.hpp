@@ -43,7 +43,6 @@ private:
     bool corner_ok(const GridPoint face[3], int corner, Verdict* why) const;
     bool can_finish(GridPoint face[3], int corner, int known) const;
     uint64_t fresh(const GridPoint face[3], int corner, int known) const;  // in the region of the prefix
-    uint64_t fresh_anywhere(const GridPoint face[3], int corners) const;
     bool edge_free(uint32_t a, uint32_t b) const;
     const std::vector<uint16_t>& column(uint16_t x, uint16_t y) const;  // z of the vertices at (x, y)
 
@@ -52,7 +51,6 @@ private:
     std::vector<Triangle> faces_;
     FlatMap64<uint32_t> index_;           // position -> vertex
     FlatMap64<uint8_t> directed_edges_;   // (a, b) of every face edge a -> b
-    FlatMap64<uint8_t> edge_faces_;       // (min, max) -> faces on the edge
     FlatMap64<uint32_t> plane_count_;     // x -> vertices with that x
     FlatMap64<uint32_t> column_index_;    // (x, y) -> its entry in column_zs_
     std::vector<std::vector<uint16_t>> column_zs_;  // per (x, y) with vertices: their z

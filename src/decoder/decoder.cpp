@@ -54,7 +54,7 @@ struct Decoder::State {
 
     // M0 under construction.
     BaseBuilder builder;
-    mutable std::vector<uint16_t> exceptions;  // fill(): the values mostly_ok() leaves to check()
+    mutable std::vector<uint16_t> exceptions;  // fill(): the values verdict_default() leaves to check()
     std::vector<uint16_t> base_coords;  // as received, for the canonical check
     mutable size_t validated_faces = size_t(-1);
     mutable DecodeError validated_verdict = DecodeError::none;
