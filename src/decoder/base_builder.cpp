@@ -6,7 +6,6 @@ namespace pmtok {
 
 namespace {
 inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
-inline uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }
 bool same_prefix(const GridPoint& a, const GridPoint& b, int known) {
     for (int i = 0; i < known; ++i)
         if (a[i] != b[i]) return false;
@@ -39,8 +38,8 @@ uint64_t BaseBuilder::fresh(const GridPoint face[3], int corner, int known) cons
     for (int i = known; i < 3; ++i) size *= bins_;
     switch (known) {
         case 0: existing = positions_.size(); break;
-        case 1: if (const uint32_t* n = plane_count_.find(p[0])) existing = *n; break;
-        case 2: existing = column(p[0], p[1]).size(); break;
+        case 1: existing = occupancy_.in_plane(p[0]); break;
+        case 2: existing = occupancy_.in_column(p[0], p[1]); break;
         default: existing = vertex(p) != kNil;
     }
     // Earlier corners of this face that are new positions take theirs too.
@@ -74,7 +73,7 @@ BaseBuilder::Default BaseBuilder::verdict_default(GridPoint face[3], int corner,
         // the rest are fresh, and a fresh position's verdict depends only on how many fresh positions
         // there are (it has no edges and equals nothing), so one of them speaks for all.
         const GridPoint& p = face[corner];
-        const std::vector<uint16_t>& zs = column(p[0], p[1]);
+        const std::vector<uint16_t>& zs = occupancy_.column(p[0], p[1]);
         exceptions.insert(exceptions.end(), zs.begin(), zs.end());
         for (int i = 0; i < corner; ++i)
             if (face[i][0] == p[0] && face[i][1] == p[1]) exceptions.push_back(face[i][2]);
@@ -99,12 +98,6 @@ BaseBuilder::Default BaseBuilder::verdict_default(GridPoint face[3], int corner,
     return Default::ok;
 }
 
-const std::vector<uint16_t>& BaseBuilder::column(uint16_t x, uint16_t y) const {
-    static const std::vector<uint16_t> kEmpty;
-    const uint32_t* i = column_index_.find(xy_key(x, y));
-    return i ? column_zs_[*i] : kEmpty;
-}
-
 void BaseBuilder::add_face(const GridPoint face[3]) {
     Triangle f;
     for (int i = 0; i < 3; ++i) {
@@ -113,13 +106,9 @@ void BaseBuilder::add_face(const GridPoint face[3]) {
         f[i] = *id;
         if (!fresh_vertex) continue;
         positions_.push_back(p);
-        const uint32_t in_plane = ++*plane_count_.insert(p[0], 0).first;
-        if (uint64_t(in_plane) + 2 == uint64_t(bins_) * bins_) crowded_planes_.push_back(p[0]);
-        const auto [column_at, new_column] = column_index_.insert(xy_key(p[0], p[1]), uint32_t(column_zs_.size()));
-        if (new_column) column_zs_.emplace_back();
-        std::vector<uint16_t>& zs = column_zs_[*column_at];
-        zs.push_back(p[2]);
-        if (zs.size() + 2 == bins_) crowded_columns_.push_back({p[0], p[1]});
+        occupancy_.add(p);
+        if (uint64_t(occupancy_.in_plane(p[0])) + 2 == uint64_t(bins_) * bins_) crowded_planes_.push_back(p[0]);
+        if (occupancy_.in_column(p[0], p[1]) + 2 == bins_) crowded_columns_.push_back({p[0], p[1]});
     }
     for (int i = 0; i < 3; ++i) directed_edges_.insert(pair_key(f[i], f[(i + 1) % 3]), 1);
     faces_.push_back(f);

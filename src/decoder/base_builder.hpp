@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
+#include "decoder/occupancy.hpp"
 #include "pmtok/types.hpp"
 #include "util/flat_map.hpp"
 
@@ -15,7 +17,7 @@ public:
     static constexpr uint32_t kNil = ~uint32_t(0);
     enum class Verdict { ok, degenerate, edge_conflict, blocked };
 
-    explicit BaseBuilder(uint32_t bins = 0) : bins_(bins) {}
+    explicit BaseBuilder(uint32_t bins = 0) : bins_(bins), occupancy_(bins) {}
 
     const std::vector<GridPoint>& positions() const { return positions_; }
     const std::vector<Triangle>& faces() const { return faces_; }
@@ -36,6 +38,8 @@ public:
     Default verdict_default(GridPoint face[3], int corner, int known, std::vector<uint16_t>& exceptions) const;
 
     void add_face(const GridPoint face[3]);
+    // M0's occupancy, for the split phase to go on with (the builder is done then).
+    GridOccupancy take_occupancy() { return std::move(occupancy_); }
 
 private:
     // A fresh position (no vertex, not a corner of this face) never conflicts: its edges are all new.
@@ -44,16 +48,13 @@ private:
     bool can_finish(GridPoint face[3], int corner, int known) const;
     uint64_t fresh(const GridPoint face[3], int corner, int known) const;  // in the region of the prefix
     bool edge_free(uint32_t a, uint32_t b) const;
-    const std::vector<uint16_t>& column(uint16_t x, uint16_t y) const;  // z of the vertices at (x, y)
 
     uint32_t bins_;
     std::vector<GridPoint> positions_;
     std::vector<Triangle> faces_;
     FlatMap64<uint32_t> index_;           // position -> vertex
     FlatMap64<uint8_t> directed_edges_;   // (a, b) of every face edge a -> b
-    FlatMap64<uint32_t> plane_count_;     // x -> vertices with that x
-    FlatMap64<uint32_t> column_index_;    // (x, y) -> its entry in column_zs_
-    std::vector<std::vector<uint16_t>> column_zs_;  // per (x, y) with vertices: their z
+    GridOccupancy occupancy_;
     std::vector<uint16_t> crowded_planes_;                          // at most two positions free
     std::vector<std::pair<uint16_t, uint16_t>> crowded_columns_;    // at most two positions free
 };

@@ -41,7 +41,6 @@ const char* to_string(DecodeError e) {
 
 namespace {
 constexpr uint32_t kNil = ReplayMesh::kNil;
-inline uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }
 }  // namespace
 
 struct Decoder::State {
@@ -62,13 +61,7 @@ struct Decoder::State {
 
     // Split phase.
     ReplayMesh mesh;
-    // Occupied positions by prefix, so masks cost what they output rather than bins lookups:
-    std::vector<uint32_t> count_x;              // vertices per x value
-    std::vector<uint16_t> xs;                   // the distinct x values present
-    std::vector<uint16_t> full_xs;              // x values whose whole plane is taken (rare)
-    std::vector<std::vector<uint16_t>> ys_of;   // per x: the distinct y values present
-    FlatMap64<uint32_t> column_of;              // (x, y) -> index into zs_of
-    std::vector<std::vector<uint16_t>> zs_of;   // per (x, y) column: the z values present
+    GridOccupancy occupancy;  // M0's, taken over at <sep>
     std::vector<uint32_t> ring;         // neighbours of s
     bool ring_boundary = false;
     uint32_t s = kNil, l = kNil, r = kNil;
@@ -125,33 +118,13 @@ struct Decoder::State {
     void start_splits() {
         base = QuantizedMesh{vocab.bins, builder.positions(), builder.faces()};
         mesh = ReplayMesh(base);
-        count_x.assign(vocab.bins, 0);
-        ys_of.assign(vocab.bins, {});
-        for (const GridPoint& p : base.positions) add_count(p);
+        occupancy = builder.take_occupancy();
         phase = Phase::splits;
         builder = BaseBuilder();  // M0's bookkeeping is no longer needed
     }
 
     // ---- splits ------------------------------------------------------------------------------
 
-    void add_count(const GridPoint& p) {
-        if (count_x[p[0]]++ == 0) xs.push_back(p[0]);
-        if (uint64_t(count_x[p[0]]) == uint64_t(vocab.bins) * vocab.bins) full_xs.push_back(p[0]);
-        auto [column, fresh] = column_of.insert(xy_key(p[0], p[1]), uint32_t(zs_of.size()));
-        if (fresh) {
-            zs_of.emplace_back();
-            ys_of[p[0]].push_back(p[1]);
-        }
-        zs_of[*column].push_back(p[2]);
-    }
-    const std::vector<uint16_t>* column(uint16_t x, uint16_t y) const {
-        const uint32_t* c = column_of.find(xy_key(x, y));
-        return c ? &zs_of[*c] : nullptr;
-    }
-    uint32_t xy_count(uint16_t x, uint16_t y) const {
-        const std::vector<uint16_t>* zs = column(x, y);
-        return zs ? uint32_t(zs->size()) : 0;
-    }
     bool grid_full() const { return uint64_t(mesh.positions().size()) >= uint64_t(vocab.bins) * vocab.bins * vocab.bins; }
 
     // Does some candidate (a ring vertex other than `exclude`) match the coordinates read so far
@@ -170,15 +143,15 @@ struct Decoder::State {
 
     DecodeError check_split_coord(uint16_t c) const {
         switch (slot) {
-            case 0: return grid_full() ? DecodeError::grid_full : (count_x[c] ? DecodeError::none : DecodeError::s_not_vertex);
-            case 1: return xy_count(pending[0], c) ? DecodeError::none : DecodeError::s_not_vertex;
+            case 0: return grid_full() ? DecodeError::grid_full : (occupancy.in_plane(c) ? DecodeError::none : DecodeError::s_not_vertex);
+            case 1: return occupancy.in_column(pending[0], c) ? DecodeError::none : DecodeError::s_not_vertex;
             case 2: return (found = mesh.find({pending[0], pending[1], c})) != kNil ? DecodeError::none : DecodeError::s_not_vertex;
             case 3: case 4: case 5:
                 return (found = match_ring(3, c, kNil)) != kNil ? DecodeError::none : DecodeError::l_not_neighbor;
             case 6: case 7: case 8:
                 return (found = match_ring(6, c, l)) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
-            case 9: return uint64_t(count_x[c]) < uint64_t(vocab.bins) * vocab.bins ? DecodeError::none : DecodeError::t_occupied;
-            case 10: return xy_count(pending[9], c) < vocab.bins ? DecodeError::none : DecodeError::t_occupied;
+            case 9: return uint64_t(occupancy.in_plane(c)) < uint64_t(vocab.bins) * vocab.bins ? DecodeError::none : DecodeError::t_occupied;
+            case 10: return occupancy.in_column(pending[9], c) < vocab.bins ? DecodeError::none : DecodeError::t_occupied;
             default: return mesh.find({pending[9], pending[10], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
         }
     }
@@ -199,7 +172,7 @@ struct Decoder::State {
                 if (v.has_l) v.l = mesh.positions()[l];
                 if (v.has_r) v.r = mesh.positions()[r];
                 mesh.apply(s, l, r, t);
-                add_count(t);
+                occupancy.add(t);
                 splits.push_back(v);
                 slot = 0;
                 s = l = r = kNil;
@@ -365,7 +338,7 @@ struct Decoder::State {
             case 0:
                 allow(mask, vocab.eos);
                 if (grid_full()) return;
-                for (uint16_t x : xs) allow(mask, vocab.coord(x));
+                for (uint16_t x : occupancy.xs()) allow(mask, vocab.coord(x));
                 return;
             case 3: case 4: case 5:
                 if (slot == 3 && ring_boundary) allow(mask, vocab.nil);
@@ -374,24 +347,23 @@ struct Decoder::State {
                 if (slot == 6 && ring_boundary && l != kNil) allow(mask, vocab.nil);
                 return allow_ring(mask, 6, l);
             case 1:
-                for (uint16_t y : ys_of[pending[0]]) allow(mask, vocab.coord(y));
+                for (uint16_t y : occupancy.ys(pending[0])) allow(mask, vocab.coord(y));
                 return;
             case 2:
-                for (uint16_t z : *column(pending[0], pending[1])) allow(mask, vocab.coord(z));
+                for (uint16_t z : occupancy.column(pending[0], pending[1])) allow(mask, vocab.coord(z));
                 return;
             case 9:  // every x but those whose plane is full
                 allow_coords(mask);
-                for (uint16_t x : full_xs) forbid(mask, vocab.coord(x));
+                for (uint16_t x : occupancy.full_xs()) forbid(mask, vocab.coord(x));
                 return;
             case 10:  // every y but those whose column is full
                 allow_coords(mask);
-                for (uint16_t y : ys_of[pending[9]])
-                    if (xy_count(pending[9], y) >= vocab.bins) forbid(mask, vocab.coord(y));
+                for (uint16_t y : occupancy.ys(pending[9]))
+                    if (occupancy.in_column(pending[9], y) >= vocab.bins) forbid(mask, vocab.coord(y));
                 return;
             default:  // 11: every z not taken
                 allow_coords(mask);
-                if (const std::vector<uint16_t>* zs = column(pending[9], pending[10]))
-                    for (uint16_t z : *zs) forbid(mask, vocab.coord(z));
+                for (uint16_t z : occupancy.column(pending[9], pending[10])) forbid(mask, vocab.coord(z));
         }
     }
 };
