@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "generators.hpp"
+#include "test_support.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/progressive.hpp"
@@ -72,13 +73,7 @@ TEST(Clean, AMeshOffItsGridIsAnInvalidArgument) {
     QuantizedMesh m = prepare(gen::octahedron(), {16}).mesh;
     ASSERT_TRUE(clean(m).accepted());
     auto expect_invalid = [](const QuantizedMesh& bad, const std::string& reason) {
-        try {
-            clean(bad);
-            FAIL() << "accepted: " << reason;
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), ErrorKind::invalid_argument);
-            EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
-        }
+        pmtok::testing::expect_error([&] { clean(bad); }, ErrorKind::invalid_argument, reason);
     };
     QuantizedMesh no_grid = m;
     no_grid.bins = 0;

@@ -1,6 +1,8 @@
-// Small file helpers shared by the tests that write files.
+// Small helpers shared by the tests: temporary directories, whole-file reads and writes, and the
+// check that a call throws pmtok::Error of one kind with a given reason.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -8,7 +10,21 @@
 #include <iterator>
 #include <string>
 
+#include "pmtok/error.hpp"
+
 namespace pmtok::testing {
+
+// `call()` must throw pmtok::Error of `kind` whose message contains `reason`.
+template <typename Call>
+void expect_error(Call&& call, ErrorKind kind, const std::string& reason) {
+    try {
+        call();
+        ADD_FAILURE() << "no error; expected " << reason;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), kind) << e.what();
+        EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    }
+}
 
 // A fresh directory under the system temp dir, removed with everything in it at scope exit.
 class TempDir {

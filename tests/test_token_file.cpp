@@ -307,13 +307,8 @@ TEST(TokenFile, MalformedJson) {
     const std::string deep = std::string(100000, '[') + std::string(100000, ']');
     expect_parse_error(replaced("\"tokens\": [", "\"tokens\": [" + deep + ", "), "nested deeper than 256 levels");
     expect_parse_error(replaced("\"vocabulary\": {", "\"vocabulary\": {\"x\": " + deep + ", "), "nested deeper than 256 levels");
-    try {
-        Vocabulary::from_json("{\"bins\": " + deep + "}");
-        ADD_FAILURE() << "a deep vocabulary was parsed";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), ErrorKind::parse);
-        EXPECT_NE(std::string(e.what()).find("nested deeper than 256 levels"), std::string::npos) << e.what();
-    }
+    pmtok::testing::expect_error([&] { Vocabulary::from_json("{\"bins\": " + deep + "}"); }, ErrorKind::parse,
+                                 "nested deeper than 256 levels");
 }
 
 TEST(TokenFile, MalformedNpy) {

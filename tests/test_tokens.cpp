@@ -3,6 +3,7 @@
 #include <random>
 
 #include "generators.hpp"
+#include "test_support.hpp"
 #include "pmtok/decoder.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/pipeline.hpp"
@@ -184,14 +185,8 @@ TEST(Roundtrip, OtherVocabularyAndBins) {
     // A coordinate off the grid would become another token's id: refused, not written.
     ProgressiveMesh off = pm;
     off.splits.back().t[1] = 1024;
-    try {
-        serialize(off, v);
-        FAIL() << "a coordinate of 1024 with 1024 bins was serialized";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), ErrorKind::invalid_argument);
-        EXPECT_NE(std::string(e.what()).find("coordinate 1024 is outside the grid of 1024 bins"), std::string::npos)
-            << e.what();
-    }
+    pmtok::testing::expect_error([&] { serialize(off, v); }, ErrorKind::invalid_argument,
+                                 "coordinate 1024 is outside the grid of 1024 bins");
 }
 
 TEST(Roundtrip, VerifyHelperDetectsAMismatch) {
@@ -353,13 +348,7 @@ TEST(Malformed, RejectedWithReasonAndPosition) {
     const std::vector<Token> good = serialize(encode_generated(gen::icosphere(1)), Vocabulary{});
     const size_t sep_at = size_t(std::find(good.begin(), good.end(), Token(sep)) - good.begin());
     auto fails_with = [](const std::vector<Token>& tokens, const std::string& reason) {
-        try {
-            decode(tokens);
-            ADD_FAILURE() << "decoded; expected " << reason;
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), ErrorKind::invalid_sequence);
-            EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
-        }
+        pmtok::testing::expect_error([&] { decode(tokens); }, ErrorKind::invalid_sequence, reason);
     };
     fails_with({}, "without <eos>");
     fails_with({c(1)}, "expected_bos");
