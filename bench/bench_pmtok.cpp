@@ -88,16 +88,23 @@ void encode(benchmark::State& state, Case* c, pmtok::Engine engine) {
     const pmtok::Vocabulary vocab = c->vocabulary();
     size_t final_faces = 0;
     bool first = true;
+    double setup = 0, collapse = 0;  // seconds, over all iterations
     for (auto _ : state) {
         for (const pmtok::QuantizedMesh& m : meshes) {
-            const pmtok::ProgressiveMesh pm = pmtok::simplify(m, engine);
+            pmtok::SimplifyReport report;
+            const pmtok::ProgressiveMesh pm = pmtok::simplify(m, engine, &report);
             const std::vector<pmtok::Token> tokens = pmtok::serialize(pm, vocab);
             benchmark::DoNotOptimize(tokens.data());
             if (first) final_faces += pm.base.faces.size();
+            setup += report.setup_seconds, collapse += report.collapse_seconds;
         }
         first = false;
     }
     set_face_counters(state, *c, final_faces);
+    // The phases of simplify() per face, so that the scaling table can show which one grows.
+    const double face_iterations = double(c->faces()) * double(state.iterations());
+    state.counters["setup_ns_per_face"] = Counter(setup * 1e9 / face_iterations);
+    state.counters["collapse_ns_per_face"] = Counter(collapse * 1e9 / face_iterations);
 }
 
 // check_oriented_manifold alone: simplify() runs it on every call.

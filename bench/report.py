@@ -168,6 +168,15 @@ def main(argv):
                 continue
             rows.append([fam, tool, "%s (%d)" % (small, get(tool, small, "faces")), "%.0f" % a,
                          "%s (%d)" % (large, get(tool, large, "faces")), "%.0f" % b, fmt_ratio(b / a)])
+            if tool != "encode_fast":
+                continue
+            # Its phases: which one grows (setup and serialization stream; the collapse loop does not).
+            for label, phase, field in [("  setup", tool, "setup_ns_per_face"),
+                                        ("  collapse loop", tool, "collapse_ns_per_face"),
+                                        ("  serialize", "stage_serialize", "ns_per_face")]:
+                pa, pb = get(phase, small, field), get(phase, large, field)
+                if pa and pb:
+                    rows.append([fam, label, small, "%.0f" % pa, large, "%.0f" % pb, fmt_ratio(pb / pa)])
     if rows:
         print("Per-face cost, smallest vs largest generated mesh (decode: ns per token)")
         print(table(["family", "benchmark", "small", "ns/face", "large", "ns/face", "large / small"], rows,

@@ -10,6 +10,7 @@
 #include "progressive/replay.hpp"
 #include "util/flat_map.hpp"
 
+#include <chrono>
 #include <map>
 #include <set>
 
@@ -111,6 +112,19 @@ TEST_P(BothEngines, ValidAtEveryLevelAndExact) {
 TEST_P(BothEngines, SphereReachesTetrahedronAtHighResolution) {
     const ProgressiveMesh pm = simplify(prepared(gen::icosphere(3), 1024), GetParam());
     EXPECT_EQ(pm.base.faces.size(), 4u);
+}
+
+TEST_P(BothEngines, ReportCountsTheCollapsesAndTimesThePhasesWithinTheCall) {
+    const QuantizedMesh m = prepared(gen::icosphere(3), 1024);
+    SimplifyReport report;
+    report.collapses = 12345, report.setup_seconds = report.collapse_seconds = 1e9;  // must be reset
+    const auto start = std::chrono::steady_clock::now();
+    const ProgressiveMesh pm = simplify(m, GetParam(), &report);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(report.collapses, pm.splits.size());
+    EXPECT_GT(report.setup_seconds, 0.0);
+    EXPECT_GT(report.collapse_seconds, 0.0);
+    EXPECT_LE(report.setup_seconds + report.collapse_seconds, elapsed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, BothEngines, ::testing::Values(Engine::fast, Engine::cgal),

@@ -42,6 +42,12 @@ struct SimplifyReport {
     size_t collapses = 0;
     size_t rejected_by_topology = 0;  // candidate collapses refused by the link condition / size limits
     size_t rejected_by_geometry = 0;  // refused because a face would flip or lose all area
+    // Where the time went (wall clock), to show which phase grows with the mesh. setup: building the
+    // engine's mesh, the quadrics and the queue (fast engine), or the Surface_mesh and the policies
+    // (cgal engine, whose own initial pricing happens inside edge_collapse and counts as collapse).
+    // collapse: the collapse loop. The rest of simplify() extracts M0.
+    double setup_seconds = 0;
+    double collapse_seconds = 0;
 };
 
 // Collapses `mesh` to the coarsest mesh reachable by valid half-edge collapses, recording one split

@@ -6,6 +6,7 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "progressive/engines.hpp"
 #include "progressive/surface_mesh.hpp"
@@ -63,14 +64,19 @@ struct Recorder : SMS::Edge_collapse_visitor_base<SurfaceMesh> {
 }  // namespace
 
 ProgressiveMesh simplify_cgal(const QuantizedMesh& mesh, SimplifyReport& report) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
     SurfaceMesh sm = build_surface_mesh(mesh);
     Policies policies(sm);
     SMS::Bounded_normal_change_placement<CheaperEndpoint> placement(CheaperEndpoint{&policies});
     std::vector<VSplit> collapses;
     Recorder recorder;
     recorder.collapses = &collapses;
+    const auto collapse_start = Clock::now();
+    report.setup_seconds = std::chrono::duration<double>(collapse_start - start).count();
     SMS::edge_collapse(sm, NeverStop{},
                        CGAL::parameters::get_cost(policies.get_cost()).get_placement(placement).visitor(recorder));
+    report.collapse_seconds = std::chrono::duration<double>(Clock::now() - collapse_start).count();
     report.collapses = collapses.size();
 
     std::vector<GridPoint> grid(sm.num_vertices() + sm.number_of_removed_vertices());

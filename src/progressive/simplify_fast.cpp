@@ -2,6 +2,7 @@
 // heap), exact integer geometric predicates. See progressive.hpp for the contract.
 #include <algorithm>
 #include <array>
+#include <chrono>
 
 #include "progressive/engines.hpp"
 #include "progressive/corner_mesh.hpp"
@@ -57,6 +58,7 @@ public:
         // Each collapse removes a vertex. Reserving once avoids regrowing (and first-touching) the
         // array log2(n) times.
         reserve_huge(collapses, vertices_.size());
+        const auto start = std::chrono::steady_clock::now();
         // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
             const Edge edge = orient(queue_.pop());
@@ -74,6 +76,7 @@ public:
             collapse(edge);
             collapses.push_back(record);
         }
+        report.collapse_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         report.collapses = collapses.size();
         ProgressiveMesh pm;
         pm.base = extract_mesh(m_, [&](uint32_t v) { return pos(v); });
@@ -270,7 +273,10 @@ private:
 }  // namespace
 
 ProgressiveMesh simplify_fast(const QuantizedMesh& mesh, SimplifyReport& report) {
-    return FastSimplifier(mesh).run(report);
+    const auto start = std::chrono::steady_clock::now();
+    FastSimplifier simplifier(mesh);
+    report.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return simplifier.run(report);
 }
 
 }  // namespace pmtok
