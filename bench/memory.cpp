@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +22,7 @@
 #include "pmtok/progressive.hpp"
 #include "pmtok/tokens.hpp"
 #include "src/util/huge_pages.hpp"
+#include "src/util/stopwatch.hpp"
 #include "tests/generators.hpp"
 
 namespace {
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     const bool hwm_reset = reset_hwm();
     live0 = g_live.load();
     g_peak.store(live0);
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = pmtok::SteadyClock::now();
     const double cpu_start = cpu_seconds();
     size_t token_count = 0, vsplits = 0;
     long long result_bytes = 0;
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
         vsplits = pm.splits.size();
         result_bytes = LL(tokens.capacity() * sizeof(pmtok::Token));
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = pmtok::seconds_since(start);
     const double cpu = cpu_seconds() - cpu_start;
     const long long heap_peak = g_peak.load() - live0;
     const long long hwm_kb = status_kb("VmHWM:");

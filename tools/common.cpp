@@ -13,11 +13,12 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
+#include "util/stopwatch.hpp"
 
 namespace pmtok::cli {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 
 void print_error(const std::string& message) {
     std::cout.flush();
@@ -220,7 +221,7 @@ MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options
     MeshOutcome o;
     o.path = path;
     const auto start = Clock::now();
-    auto finish = [&] { o.seconds = std::chrono::duration<double>(Clock::now() - start).count(); };
+    auto finish = [&] { o.seconds = seconds_since(start); };
     EncodeResult r;
     try {
         std::error_code ec;

@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
-#include <chrono>
 #include <exception>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include "pmtok/prepare.hpp"
 #include "pmtok/token_file.hpp"
 #include "util/atomic_file.hpp"
+#include "util/stopwatch.hpp"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
@@ -196,8 +196,8 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     if (o.shard_size == 0) throw Error(ErrorKind::invalid_argument, "shard size must be positive");
     if (o.variants == 0) throw Error(ErrorKind::invalid_argument, "variants must be at least 1");
     const Vocabulary vocab = Vocabulary::reference(o.bins);
-    const auto start = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const auto start = SteadyClock::now();
+    auto elapsed = [&] { return seconds_since(start); };
 
     std::error_code ec;
     fs::create_directories(out_dir, ec);

@@ -1,24 +1,18 @@
 #include "pmtok/pipeline.hpp"
 
-#include <chrono>
-
 #include "pmtok/decoder.hpp"
 #include "pmtok/error.hpp"
+#include "util/stopwatch.hpp"
 
 namespace pmtok {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 void encode_prepared(EncodeResult& r, const EncodeOptions& options) {
     if (!r.prepared.accepted()) return;
-    auto t = Clock::now();
+    auto t = SteadyClock::now();
     r.progressive = simplify(r.prepared.mesh, options.engine);
     r.times.simplify = seconds_since(t);
-    t = Clock::now();
+    t = SteadyClock::now();
     r.tokens = serialize(r.progressive, Vocabulary::reference(options.bins), options.max_tokens, &r.stats);
     r.times.serialize = seconds_since(t);
 }
@@ -27,7 +21,7 @@ void encode_prepared(EncodeResult& r, const EncodeOptions& options) {
 
 EncodeResult encode_mesh(const Mesh& mesh, const EncodeOptions& options) {
     EncodeResult r;
-    const auto t = Clock::now();
+    const auto t = SteadyClock::now();
     PrepareOptions po(options.bins);
     po.repair = options.repair;
     po.repair_max = options.repair_max;
@@ -39,7 +33,7 @@ EncodeResult encode_mesh(const Mesh& mesh, const EncodeOptions& options) {
 }
 
 EncodeResult encode_file(const std::string& path, const EncodeOptions& options) {
-    auto t = Clock::now();
+    auto t = SteadyClock::now();
     ReadReport read;
     const Mesh mesh = read_mesh(path, &read);
     const double read_seconds = seconds_since(t);

@@ -6,10 +6,10 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 
 #include <algorithm>
-#include <chrono>
 
 #include "progressive/engines.hpp"
 #include "progressive/surface_mesh.hpp"
+#include "util/stopwatch.hpp"
 
 namespace SMS = CGAL::Surface_mesh_simplification;
 
@@ -64,19 +64,18 @@ struct Recorder : SMS::Edge_collapse_visitor_base<SurfaceMesh> {
 }  // namespace
 
 ProgressiveMesh simplify_cgal(const QuantizedMesh& mesh, SimplifyReport& report) {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
+    const auto start = SteadyClock::now();
     SurfaceMesh sm = build_surface_mesh(mesh);
     Policies policies(sm);
     SMS::Bounded_normal_change_placement<CheaperEndpoint> placement(CheaperEndpoint{&policies});
     std::vector<VSplit> collapses;
     Recorder recorder;
     recorder.collapses = &collapses;
-    const auto collapse_start = Clock::now();
-    report.setup_seconds = std::chrono::duration<double>(collapse_start - start).count();
+    report.setup_seconds = seconds_since(start);
+    const auto collapse_start = SteadyClock::now();
     SMS::edge_collapse(sm, NeverStop{},
                        CGAL::parameters::get_cost(policies.get_cost()).get_placement(placement).visitor(recorder));
-    report.collapse_seconds = std::chrono::duration<double>(Clock::now() - collapse_start).count();
+    report.collapse_seconds = seconds_since(collapse_start);
     report.collapses = collapses.size();
 
     std::vector<GridPoint> grid(sm.num_vertices() + sm.number_of_removed_vertices());

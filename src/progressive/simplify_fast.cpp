@@ -2,7 +2,6 @@
 // heap), exact integer geometric predicates. See progressive.hpp for the contract.
 #include <algorithm>
 #include <array>
-#include <chrono>
 
 #include "progressive/engines.hpp"
 #include "progressive/corner_mesh.hpp"
@@ -10,6 +9,7 @@
 #include "util/flat_map.hpp"
 #include "util/huge_pages.hpp"
 #include "util/indexed_heap.hpp"
+#include "util/stopwatch.hpp"
 
 namespace pmtok {
 namespace {
@@ -58,7 +58,7 @@ public:
         // Each collapse removes a vertex. Reserving once avoids regrowing (and first-touching) the
         // array log2(n) times.
         reserve_huge(collapses, vertices_.size());
-        const auto start = std::chrono::steady_clock::now();
+        const auto start = SteadyClock::now();
         // An edge refused now leaves the queue ("parked") until its neighbourhood changes.
         while (!queue_.empty()) {
             const Edge edge = orient(queue_.pop());
@@ -76,7 +76,7 @@ public:
             collapse(edge);
             collapses.push_back(record);
         }
-        report.collapse_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        report.collapse_seconds = seconds_since(start);
         report.collapses = collapses.size();
         ProgressiveMesh pm;
         pm.base = extract_mesh(m_, [&](uint32_t v) { return pos(v); });
@@ -273,9 +273,9 @@ private:
 }  // namespace
 
 ProgressiveMesh simplify_fast(const QuantizedMesh& mesh, SimplifyReport& report) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = SteadyClock::now();
     FastSimplifier simplifier(mesh);
-    report.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.setup_seconds = seconds_since(start);
     return simplifier.run(report);
 }
 
