@@ -47,16 +47,17 @@ struct Blocks {
     std::vector<Block> in_use, spare;
     size_t spare_bytes = 0;
 };
-Blocks* g_blocks = nullptr;
+Blocks& blocks();
 // fork() copies only the forking thread: were another one inside allocate(), the child's copy of
 // the lock would stay taken forever. So a fork waits for the lock, as glibc's malloc does for its own.
-void lock_for_fork() { g_blocks->mutex.lock(); }
-void unlock_after_fork() { g_blocks->mutex.unlock(); }
+void lock_for_fork() { blocks().mutex.lock(); }
+void unlock_after_fork() { blocks().mutex.unlock(); }
 Blocks& blocks() {
     static Blocks* b = [] {
-        g_blocks = new Blocks;  // never destroyed: vectors may be freed during static destruction
+        Blocks* created = new Blocks;  // never destroyed: vectors may be freed during static destruction
+        // A fork in another thread before b is set waits for it in blocks(), as any caller would.
         pthread_atfork(lock_for_fork, unlock_after_fork, unlock_after_fork);
-        return g_blocks;
+        return created;
     }();
     return *b;
 }
