@@ -36,21 +36,13 @@ int run_lod(const LodOptions& o) {
         throw Failure(kExitRejected, o.input + ": rejected: " + to_string(r.prepared.rejection) +
                                          (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"));
 
-    // Face count of every level: each split adds one face per existing side.
     const ProgressiveMesh& pm = r.progressive;
     const size_t n = pm.splits.size();
-    std::vector<size_t> level_faces(n + 1);
-    level_faces[0] = pm.base.faces.size();
-    for (size_t k = 0; k < n; ++k)
-        level_faces[k + 1] = level_faces[k] + size_t(pm.splits[k].has_l) + size_t(pm.splits[k].has_r);
+    const std::vector<size_t> faces = level_faces(pm);
 
     std::vector<size_t> chosen;
     if (o.faces_opt->count() > 0) {
-        for (const size_t budget : o.faces) {
-            // The finest level with at most `budget` faces; M0 when even M0 is larger.
-            const auto it = std::upper_bound(level_faces.begin(), level_faces.end(), budget);
-            chosen.push_back(it == level_faces.begin() ? 0 : size_t(it - level_faces.begin()) - 1);
-        }
+        for (const size_t budget : o.faces) chosen.push_back(finest_level_within(faces, budget));
     } else if (o.levels == 1) {
         chosen.push_back(n);
     } else {

@@ -304,6 +304,18 @@ void encode_inputs(const std::vector<Input>& inputs, unsigned jobs, const Encode
 
 // ---- mesh output ---------------------------------------------------------------------------------
 
+std::vector<size_t> level_faces(const ProgressiveMesh& pm) {
+    std::vector<size_t> faces(pm.splits.size() + 1);
+    faces[0] = pm.base.faces.size();
+    for (size_t k = 0; k < pm.splits.size(); ++k) faces[k + 1] = faces[k] + pm.splits[k].faces_added();
+    return faces;
+}
+
+size_t finest_level_within(const std::vector<size_t>& level_faces, size_t max_faces) {
+    const auto it = std::upper_bound(level_faces.begin(), level_faces.end(), max_faces);
+    return it == level_faces.begin() ? 0 : size_t(it - level_faces.begin()) - 1;
+}
+
 // Grid coordinates as doubles, for --grid.
 Mesh grid_mesh(const QuantizedMesh& q) {
     Mesh m;

@@ -192,6 +192,12 @@ MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options
 void encode_inputs(const std::vector<Input>& inputs, unsigned jobs, const EncodeOptions& options, bool verify,
                    Progress& progress, const std::function<void(const MeshOutcome&)>& in_order);
 
+// ---- levels of detail ----------------------------------------------------------------------------
+// Face count of every level M0..Mn: each split adds one face per existing side.
+std::vector<size_t> level_faces(const ProgressiveMesh& pm);
+// The finest level with at most `max_faces` faces (M0 when even M0 has more), of level_faces' output.
+size_t finest_level_within(const std::vector<size_t>& level_faces, size_t max_faces);
+
 // ---- mesh output ---------------------------------------------------------------------------------
 // Grid coordinates as doubles (for --grid).
 Mesh grid_mesh(const QuantizedMesh& q);

@@ -18,6 +18,7 @@ struct VSplit {
     GridPoint s{}, l{}, r{}, t{};
     bool has_l = true, has_r = true;
     bool is_boundary() const { return !has_l || !has_r; }
+    size_t faces_added() const { return size_t(has_l) + size_t(has_r); }
     bool operator==(const VSplit& o) const {
         return s == o.s && t == o.t && has_l == o.has_l && has_r == o.has_r && (!has_l || l == o.l) &&
                (!has_r || r == o.r);

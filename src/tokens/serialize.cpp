@@ -46,7 +46,7 @@ SequenceStats plan(const ProgressiveMesh& pm, size_t max_tokens) {
     SequenceStats st;
     st.base_faces = pm.base.faces.size();
     st.faces = st.base_faces;
-    for (const VSplit& v : pm.splits) st.faces += v.is_boundary() ? 1 : 2;
+    for (const VSplit& v : pm.splits) st.faces += v.faces_added();
     size_t tokens = kFrameTokens + 9 * st.base_faces;
     if (max_tokens && tokens > max_tokens)
         throw Error(ErrorKind::too_long, "the base mesh needs " + std::to_string(tokens) +
