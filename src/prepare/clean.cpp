@@ -102,11 +102,8 @@ Rejection finish(Prepared& out, std::vector<Triangle> faces) {
     return Rejection::none;
 }
 
-}  // namespace
-
-Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
-    check_on_grid(in);
-    check_indices(in.faces, in.positions.size());
+// clean() on input whose bins, grid and indices are known good (prepare() has checked or made them).
+Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options) {
     Prepared out;
     CleanReport& r = out.report;
     r.vertices_in = in.positions.size();
@@ -188,6 +185,14 @@ Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
     return out;
 }
 
+}  // namespace
+
+Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
+    check_on_grid(in);
+    check_indices(in.faces, in.positions.size());
+    return clean_checked(in, options);
+}
+
 Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
     check_bins(options.bins);
     check_indices(mesh.faces, mesh.positions.size());
@@ -224,7 +229,8 @@ Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
     Mesh normalized = mesh;
     normalize(normalized, b);
     augment(normalized, options.augmentation);
-    return clean(quantize(normalized, options.bins), options);
+    // quantize() puts every coordinate on the grid, and the indices were checked above.
+    return clean_checked(quantize(normalized, options.bins), options);
 }
 
 Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail) {
