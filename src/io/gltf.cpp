@@ -474,7 +474,6 @@ private:
         }
         const size_t elem = size_t(component_size(ct));
         const View v = resolve(size_t(index), a, elem);
-        if (a.count > budget_ / sizeof(uint32_t)) parse_error(path_, who + ": too many indices");
         out.count_ = a.count;
         out.data_ = v.data;
         out.stride_ = v.stride;
