@@ -588,8 +588,7 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
     }
     const std::string_view json =
         binary ? data.substr(20, std::min<size_t>(load<uint32_t>(bytes + 12), data.size() - 20)) : data;
-    if (!json_depth_within(json))
-        parse_error(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    check_json_depth(json, path);
     FsContext ctx;
     {
         size_t slash = path.find_last_of('/');

@@ -372,8 +372,7 @@ size_t get_count(const nlohmann::json& obj, const char* key, const std::string& 
 }
 
 TokenFile parse_json(const std::string& bytes, const std::string& name) {
-    if (!json_depth_within(bytes))
-        fail(ErrorKind::parse, name, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    check_json_depth(bytes, name);
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(bytes);

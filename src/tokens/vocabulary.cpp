@@ -56,8 +56,7 @@ std::string Vocabulary::to_json() const {
 }
 
 Vocabulary Vocabulary::from_json(const std::string& text) {
-    if (!json_depth_within(text))
-        throw Error(ErrorKind::parse, "vocabulary: JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    check_json_depth(text, "vocabulary");
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);

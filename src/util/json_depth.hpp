@@ -3,7 +3,10 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <string_view>
+
+#include "pmtok/error.hpp"
 
 namespace pmtok {
 
@@ -29,6 +32,12 @@ inline bool json_depth_within(std::string_view text, size_t limit = kMaxJsonDept
         }
     }
     return true;
+}
+
+// Throws Error(parse) "<name>: JSON nested deeper than 256 levels" unless json_depth_within(text).
+inline void check_json_depth(std::string_view text, const std::string& name) {
+    if (!json_depth_within(text))
+        throw Error(ErrorKind::parse, name + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
 }
 
 }  // namespace pmtok
