@@ -15,6 +15,7 @@
 #endif
 
 #include "generators.hpp"
+#include "test_support.hpp"
 #include "pmtok/dataset.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
@@ -166,6 +167,24 @@ TEST_F(Dataset, ResumeAfterACrashGivesTheSameBytes) {
     identity["pmtok"] = "0.1.0";
     std::ofstream(run) << identity.dump(2) << "\n";
     EXPECT_THROW(build_dataset(inputs, (root / "resumed").string(), options()), Error);
+}
+
+TEST_F(Dataset, ADamagedRunDescriptionOrManifestPartIsAnIoErrorNotACrash) {
+    build_dataset(inputs, (root / "d").string(), options());
+    const fs::path run = root / "d" / "run.json", part = root / "d" / "manifest-00000.jsonl";
+    const std::string run_text = pmtok::testing::slurp(run.string());
+    const std::string deep = std::string(200000, '[') + std::string(200000, ']');  // overflows a recursive parser
+    for (const std::string& damaged : {deep, std::string("{\"pmtok\": ")}) {
+        pmtok::testing::spit(run.string(), damaged);
+        pmtok::testing::expect_error([&] { build_dataset(inputs, (root / "d").string(), options()); }, ErrorKind::io,
+                              "run.json: unreadable run description");
+    }
+    pmtok::testing::spit(run.string(), run_text);
+    for (const std::string& damaged : {deep + "\n", std::string("{\"input\": \n")}) {
+        pmtok::testing::spit(part.string(), damaged);
+        pmtok::testing::expect_error([&] { build_dataset(inputs, (root / "d").string(), options()); }, ErrorKind::io,
+                              "manifest-00000.jsonl: unreadable manifest part");
+    }
 }
 
 TEST_F(Dataset, AugmentedVariantsAreReproducibleAndVariantZeroIsTheOriginal) {

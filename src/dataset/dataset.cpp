@@ -17,6 +17,7 @@
 #include "pmtok/prepare.hpp"
 #include "pmtok/token_file.hpp"
 #include "util/atomic_file.hpp"
+#include "util/json_depth.hpp"
 #include "util/stopwatch.hpp"
 
 namespace fs = std::filesystem;
@@ -41,6 +42,16 @@ std::string hex(uint64_t x) {
 
 [[noreturn]] void io_error(const std::string& path, const std::string& what) {
     throw Error(ErrorKind::io, path + ": " + what);
+}
+
+// A JSON text an earlier run wrote (run.json, a manifest line); `what` names it in the error when
+// it is damaged. Depth is checked first: a recursive parser overflows its stack on deep nesting.
+Json parse_stored(const std::string& text, const std::string& path, const char* what) {
+    try {
+        if (json_depth_within(text)) return Json::parse(text);
+    } catch (const Json::exception&) {
+    }
+    io_error(path, std::string("unreadable ") + what);
 }
 
 std::string read_text(const std::string& path) {
@@ -206,12 +217,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     const Json identity = run_identity(inputs, o);
     const std::string run_path = (fs::path(out_dir) / "run.json").string();
     if (fs::exists(run_path)) {
-        Json previous;
-        try {
-            previous = Json::parse(read_text(run_path));
-        } catch (const Json::exception&) {
-            io_error(run_path, "unreadable run description");
-        }
+        const Json previous = parse_stored(read_text(run_path), run_path, "run description");
         if (previous != identity)
             throw Error(ErrorKind::invalid_argument, out_dir + ": holds a run with other inputs or options (" +
                                                          run_path + "); use another directory or remove it");
@@ -248,7 +254,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
             ++summary.shards_reused;
             std::istringstream lines(part);
             for (std::string line; std::getline(lines, line);) {
-                const Json j = Json::parse(line);
+                const Json j = parse_stored(line, part_path, "manifest part");
                 count(summary, j);
                 ++prog.done;
                 prog.rejected += j["status"] == "rejected";
