@@ -2,14 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
@@ -18,6 +16,7 @@
 #include "pmtok/token_file.hpp"
 #include "util/atomic_file.hpp"
 #include "util/json_depth.hpp"
+#include "util/parallel_map.hpp"
 #include "util/stopwatch.hpp"
 
 namespace fs = std::filesystem;
@@ -261,33 +260,18 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
                 prog.errors += j["status"] == "error";
             }
         } else {
-            std::vector<Outcome> results(last - first);
-            std::atomic<size_t> next{first};
-            std::exception_ptr failure;  // e.g. from `progress`: stops every worker, rethrown once joined
-            auto worker = [&] {
-                try {
-                    for (size_t u; (u = next++) < last;) {
-                        Outcome r = process(inputs[units[u].input], units[u].variant, o, vocab);
-                        std::lock_guard<std::mutex> lock(mutex);
-                        ++prog.done;
-                        prog.rejected += r.line["status"] == "rejected";
-                        prog.errors += r.line["status"] == "error";
-                        prog.seconds = elapsed();
-                        if (progress) progress(prog);
-                        results[u - first] = std::move(r);
-                    }
-                } catch (...) {
-                    std::lock_guard<std::mutex> lock(mutex);
-                    if (!failure) failure = std::current_exception();
-                    next = last;
-                }
-            };
-            const size_t threads = std::min<size_t>(std::max(1u, o.jobs), last - first);
-            std::vector<std::thread> pool;
-            for (size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-            worker();
-            for (std::thread& t : pool) t.join();
-            if (failure) std::rethrow_exception(failure);
+            // An exception from a unit or from `progress` stops every worker and is rethrown once joined.
+            std::vector<Outcome> results = parallel_map<Outcome>(last - first, o.jobs, [&](size_t i) {
+                const Unit& unit = units[first + i];
+                Outcome r = process(inputs[unit.input], unit.variant, o, vocab);
+                std::lock_guard<std::mutex> lock(mutex);  // progress as units finish, in any order
+                ++prog.done;
+                prog.rejected += r.line["status"] == "rejected";
+                prog.errors += r.line["status"] == "error";
+                prog.seconds = elapsed();
+                if (progress) progress(prog);
+                return r;
+            });
 
             std::vector<uint16_t> tokens;
             std::vector<uint64_t> offsets{0};
