@@ -324,7 +324,8 @@ TEST(Mask, ExactDuringARandomBaseMeshAndNeverStuckMidFace) {
             prefix.push_back(t);
             faces += (prefix.size() - 1) % 9 == 0;
         }
-        EXPECT_GE(faces, bins == 2 ? 4u : 20u) << "the walk should fill the grid, bins " << bins;
+        // Bins 2 fills its grid; 600 steps do not fill bins 3 or 4 (about 210 and 1 260 faces would).
+        EXPECT_GE(faces, bins == 2 ? 4u : 20u) << "the walk made too few faces to crowd the grid, bins " << bins;
         if (bins == 2) {
             EXPECT_GT(blocked, 0u) << "the walk never met a face that could not be finished";
         }
@@ -335,7 +336,6 @@ TEST(Mask, ExactDuringARandomBaseMeshAndNeverStuckMidFace) {
 // so it is refused when it is read, not one coordinate later.
 TEST(Mask, ASecondCornerThatReusesADirectedEdgeIsRefused) {
     Decoder d;
-    auto c = [](uint16_t q) { return Vocabulary{}.coord(q); };
     ASSERT_TRUE(d.feed(bos).ok());
     for (uint16_t q : {0, 0, 0, 1, 0, 0, 0, 1, 0}) ASSERT_TRUE(d.feed(c(q)).ok());  // A B C
     for (uint16_t q : {0, 0, 0, 1, 0}) ASSERT_TRUE(d.feed(c(q)).ok());              // A, then B's x y

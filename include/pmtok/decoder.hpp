@@ -98,7 +98,8 @@ ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab
 // tokens only up to that level: what follows may be anything (call decode() to check a whole file).
 QuantizedMesh decode_level(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t splits);
 // The finest level whose face count is at most max_faces (M0 if even M0 is larger). Checks the tokens
-// only up to that level and the next vsplit's l and r slots, as decode_level does.
+// only up to that level, as decode_level does; of the next vsplit it only looks whether its l or r
+// slot is <nil>, to count the faces it would add.
 QuantizedMesh decode_max_faces(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_faces);
 
 }  // namespace pmtok

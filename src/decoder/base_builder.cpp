@@ -36,21 +36,21 @@ uint64_t BaseBuilder::fresh(const GridPoint face[3], int corner, int known) cons
     const GridPoint& p = face[corner];
     uint64_t size = 1, existing = 0;
     for (int i = known; i < 3; ++i) size *= bins_;
-    switch (known) {
+    switch (known) {  // < 3: a whole position is judged by corner_ok, not counted
         case 0: existing = positions_.size(); break;
         case 1: existing = occupancy_.in_plane(p[0]); break;
         case 2: existing = occupancy_.in_column(p[0], p[1]); break;
-        default: existing = vertex(p) != kNil;
     }
     // Earlier corners of this face that are new positions take theirs too.
-    for (int i = 0; i < corner; ++i) existing += vertex(face[i]) == kNil && same_prefix(face[i], p, known);
+    for (int i = 0; i < corner; ++i) existing += same_prefix(face[i], p, known) && vertex(face[i]) == kNil;
     return size - existing;
 }
 
 bool BaseBuilder::can_finish(GridPoint face[3], int corner, int known) const {
     if (known == 3) return corner_ok(face, corner, nullptr) && (corner == 2 || can_finish(face, corner + 1, 0));
     // A fresh position for this corner, and fresh ones for the corners after it.
-    if (fresh(face, corner, known) > 0 && fresh(face, corner, 0) >= uint64_t(3 - corner)) return true;
+    // (With known == 0 the two counts are one.)
+    if (fresh(face, corner, 0) >= uint64_t(3 - corner) && (known == 0 || fresh(face, corner, known) > 0)) return true;
     for (uint32_t value = 0; value < bins_; ++value) {  // a crowded region: search it
         face[corner][known] = uint16_t(value);
         if (can_finish(face, corner, known + 1)) return true;
