@@ -315,6 +315,7 @@ std::vector<Token> parse_txt(const std::string& bytes, const std::string& name) 
         const auto where = [&] {
             return "token " + std::to_string(tokens.size()) + " (line " + std::to_string(line) + ")";
         };
+        const auto shown = [&] { return word.size() > 20 ? word.substr(0, 20) + "..." : word; };
         const bool digits = std::all_of(word.begin(), word.end(), [](char c) { return c >= '0' && c <= '9'; });
         if (!digits) {
             const bool binary = std::any_of(word.begin(), word.end(), [](char c) {
@@ -323,15 +324,12 @@ std::vector<Token> parse_txt(const std::string& bytes, const std::string& name) 
             });
             if (binary || (tokens.empty() && !word.empty() && static_cast<unsigned char>(word[0]) == 0x93))
                 fail(ErrorKind::parse, name, "binary data that is neither an npy file (bad magic) nor text");
-            const std::string shown = word.size() > 20 ? word.substr(0, 20) + "..." : word;
-            fail(ErrorKind::parse, name, where() + " '" + shown + "' is not a non-negative integer");
+            fail(ErrorKind::parse, name, where() + " '" + shown() + "' is not a non-negative integer");
         }
         uint32_t value = 0;  // leading zeros are fine; the check runs as digits come, so length cannot overflow
         for (char c : word)
-            if ((value = value * 10 + uint32_t(c - '0')) > 65535) {
-                const std::string shown = word.size() > 20 ? word.substr(0, 20) + "..." : word;
-                fail(ErrorKind::parse, name, where() + " " + shown + " exceeds 65535");
-            }
+            if ((value = value * 10 + uint32_t(c - '0')) > 65535)
+                fail(ErrorKind::parse, name, where() + " " + shown() + " exceeds 65535");
         tokens.push_back(Token(value));
     }
     if (tokens.empty()) fail(ErrorKind::parse, name, "no tokens in the file");
