@@ -226,7 +226,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     // Leftovers of a killed run of this very job (a refused run above must not touch them: they may
     // belong to a live one).
     for (const auto& entry : fs::directory_iterator(out_dir))
-        if (entry.path().filename().string().find(".tmp-") != std::string::npos) fs::remove(entry.path(), ec);
+        if (is_temporary_name(entry.path().filename().string())) fs::remove(entry.path(), ec);
 
     std::vector<Unit> units;
     for (size_t i = o.slice; i < inputs.size(); i += o.slices)

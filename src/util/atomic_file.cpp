@@ -30,17 +30,21 @@ bool write_all(int fd, const char* p, size_t n) {
     return true;
 }
 
+constexpr const char* kTemporaryMark = ".tmp-";
+
 }  // namespace
 
 std::string temporary_path_for(const std::string& path) {
     static std::atomic<unsigned long> counter{0};
     // Unique per process and call, so that threads and concurrent runs never share a temporary.
-    const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    const std::string suffix = kTemporaryMark + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     constexpr size_t kNameMax = 255;  // bytes per path component on Linux file systems
     const size_t slash = path.rfind('/');
     const size_t name = slash == std::string::npos ? 0 : slash + 1;
     return path.substr(0, name + std::min(path.size() - name, kNameMax - suffix.size())) + suffix;
 }
+
+bool is_temporary_name(const std::string& filename) { return filename.find(kTemporaryMark) != std::string::npos; }
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
     std::string tmp;

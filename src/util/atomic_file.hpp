@@ -9,6 +9,8 @@ namespace pmtok {
 // process. When that would be longer than a file name may be (255 bytes), only a prefix of path's
 // last component is kept, so a legal final name always has a legal temporary.
 std::string temporary_path_for(const std::string& path);
+// Whether a file name (last component) is one temporary_path_for makes: a leftover of a killed writer.
+bool is_temporary_name(const std::string& filename);
 
 // Writes `bytes` to a new temporary file next to `path` (temporary_path_for), flushes it
 // to the disk (fsync), then renames it over `path`: readers, and the file system after a crash,
