@@ -46,8 +46,6 @@ file(GLOB PMTOK_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 add_executable(pmtok_cli ${PMTOK_TOOL_SOURCES})
 set_target_properties(pmtok_cli PROPERTIES OUTPUT_NAME pmtok)
 target_compile_options(pmtok_cli PRIVATE -Wall -Wextra)
-target_compile_definitions(pmtok_cli PRIVATE PMTOK_VERSION="${PROJECT_VERSION}")
-target_include_directories(pmtok_cli PRIVATE src)  # util/atomic_file.hpp for the streamed --report
 target_link_libraries(pmtok_cli PRIVATE pmtok CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 
 # ---- install and package config ----------------------------------------------------------------

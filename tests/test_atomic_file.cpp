@@ -8,7 +8,7 @@
 
 #include "pmtok/error.hpp"
 #include "test_support.hpp"
-#include "util/atomic_file.hpp"
+#include "pmtok/atomic_file.hpp"
 
 namespace pmtok {
 namespace {

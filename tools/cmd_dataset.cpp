@@ -32,7 +32,7 @@ int run_dataset(DatasetCommand& c) {
     if (!c.slice.empty()) parse_slice(c.slice, c.options);
     c.options.engine = engine_from_string(c.engine);
     std::vector<std::string> paths;
-    for (const Input& in : expand_inputs(c.inputs)) paths.push_back(in.path);  // unreadable ones become error lines
+    for (const InputPath& in : expand_mesh_inputs(c.inputs)) paths.push_back(in.path);  // unreadable ones become error lines
     Progress progress(((paths.size() + c.options.slices - 1 - c.options.slice) / c.options.slices) * c.options.variants);
     size_t rejected = 0;
     const DatasetSummary s = build_dataset(paths, c.out, c.options, [&](const DatasetProgress& p) {

@@ -41,7 +41,7 @@ int run_decode(const DecodeCliOptions& o) {
         const ProgressiveMesh pm = decode(file.tokens, file.vocab);
         size_t level = pm.splits.size();
         if (o.splits_opt->count() > 0) level = std::min(level, o.splits);
-        if (o.faces_opt->count() > 0) level = finest_level_within(level_faces(pm), o.faces);
+        if (o.faces_opt->count() > 0) level = finest_level_within(level_face_counts(pm), o.faces);
         mesh = reconstruct(pm, level);
     } catch (const Error& e) {
         throw Failure(kExitInput, with_path(o.input, std::string("invalid token sequence: ") + e.what()));

@@ -43,7 +43,7 @@ int run_encode(const EncodeCliOptions& o) {
     file.vocab = Vocabulary::reference(o.bins);
     file.source = o.input;
     // Sequences depend on the version and the engine (docs/format.md), so the file says which made it.
-    file.encoder = std::string("pmtok ") + PMTOK_VERSION + ", engine " + o.engine;
+    file.encoder = encoder_description(engine_from_string(o.engine));
     file.tokens = std::move(r.tokens);
     file.stats = r.stats;
     file.has_stats = true;

@@ -18,94 +18,67 @@ struct InfoOptions {
     unsigned jobs = 1;
 };
 
-struct InfoResult {
-    std::string path;
-    std::string error;  // set when the file could not be read
-    ReadReport read;
-    size_t vertices_read = 0, faces_read = 0;
-    Prepared prepared;
-};
+// pmtok info reads and prepares; anything but an error outcome has a CleanReport.
+bool is_error(const CheckedEncode& c) { return c.outcome == Outcome::error; }
 
-InfoResult inspect(const Input& in, uint32_t bins) {
-    InfoResult r;
-    r.path = in.path;
-    if (!in.error.empty()) {
-        r.error = in.error;
-        return r;
-    }
-    try {
-        check_single_mesh_path(in.path);
-        const Mesh mesh = read_mesh(in.path, &r.read);
-        r.vertices_read = mesh.positions.size();
-        r.faces_read = mesh.faces.size();
-        PrepareOptions options;
-        options.bins = bins;
-        r.prepared = prepare(mesh, options);
-        r.prepared.mesh = {};  // not needed for the report
-    } catch (const Failure& f) {
-        r.error = f.what();
-    } catch (const Error& e) {
-        r.error = with_path(in.path, e.what());
-    } catch (const std::bad_alloc&) {
-        r.error = in.path + ": out of memory";
-    }
-    return r;
-}
-
-Json info_json(const InfoResult& r) {
+Json info_json(const std::string& path, const CheckedEncode& c) {
     Json j;
-    j["path"] = r.path;
-    if (!r.error.empty()) {
+    j["path"] = path;
+    if (is_error(c)) {
         j["status"] = "error";
-        j["error"] = r.error;
+        j["error"] = outcome_reason(path, c);
         return j;
     }
-    const CleanReport& c = r.prepared.report;
-    j["status"] = r.prepared.accepted() ? "accepted" : "rejected";
-    j["format"] = to_string(r.read.format);
-    j["read"] = {{"vertices", r.vertices_read},
-                 {"faces", r.faces_read},
-                 {"polygons_triangulated", r.read.polygons_triangulated},
-                 {"skipped_primitives", r.read.skipped_primitives},
-                 {"skipped_elements", r.read.skipped_elements}};
-    j["cleaned"] = {{"vertices", c.vertices_out}, {"faces", c.faces_out}};
-    j["clean_report"] = to_json(c);
+    const ReadReport& read = c.result.read;
+    const Prepared& prepared = c.result.prepared;
+    const CleanReport& report = prepared.report;
+    j["status"] = prepared.accepted() ? "accepted" : "rejected";
+    j["format"] = to_string(read.format);
+    j["read"] = {{"vertices", report.vertices_in},
+                 {"faces", report.faces_in},
+                 {"polygons_triangulated", read.polygons_triangulated},
+                 {"skipped_primitives", read.skipped_primitives},
+                 {"skipped_elements", read.skipped_elements}};
+    j["cleaned"] = {{"vertices", report.vertices_out}, {"faces", report.faces_out}};
+    j["clean_report"] = to_json(fields(report));
     // The topology is only computed in full for an accepted mesh.
-    if (r.prepared.accepted()) {
-        j["components"] = c.components;
-        j["boundary_loops"] = c.boundary_loops;
-        j["euler_characteristic"] = c.euler_characteristic;
+    if (prepared.accepted()) {
+        j["components"] = report.components;
+        j["boundary_loops"] = report.boundary_loops;
+        j["euler_characteristic"] = report.euler_characteristic;
     } else {
         j["components"] = j["boundary_loops"] = j["euler_characteristic"] = nullptr;
     }
-    j["accepted"] = r.prepared.accepted();
-    if (r.prepared.accepted()) {
+    j["accepted"] = prepared.accepted();
+    if (prepared.accepted()) {
         j["rejection"] = nullptr;
         j["detail"] = nullptr;
     } else {
-        j["rejection"] = to_string(r.prepared.rejection);
-        j["detail"] = r.prepared.detail;
+        j["rejection"] = to_string(prepared.rejection);
+        j["detail"] = prepared.detail;
     }
     return j;
 }
 
-std::string info_text(const InfoResult& r) {
+std::string info_text(const std::string& path, const CheckedEncode& checked) {
     std::ostringstream out;
-    const CleanReport& c = r.prepared.report;
-    out << r.path << ": ";
-    if (r.prepared.accepted()) out << "accepted\n";
-    else out << "rejected: " << to_string(r.prepared.rejection) << (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")") << '\n';
+    const ReadReport& read = checked.result.read;
+    const Prepared& prepared = checked.result.prepared;
+    const CleanReport& c = prepared.report;
+    out << path << ": ";
+    if (prepared.accepted()) out << "accepted\n";
+    else out << "rejected: " << to_string(prepared.rejection) << (prepared.detail.empty() ? "" : " (" + prepared.detail + ")") << '\n';
     auto row = [&](const char* key, const std::string& value) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "  %-23s ", key);
         out << buf << value << '\n';
     };
     auto vf = [](size_t v, size_t f) { return std::to_string(v) + " vertices, " + std::to_string(f) + " faces"; };
-    row("format", to_string(r.read.format));
-    row("read", vf(r.vertices_read, r.faces_read));
-    if (r.read.polygons_triangulated) row("polygons triangulated", std::to_string(r.read.polygons_triangulated));
-    if (r.read.skipped_primitives) row("skipped primitives", std::to_string(r.read.skipped_primitives));
-    if (r.read.skipped_elements) row("skipped elements", std::to_string(r.read.skipped_elements));
+    row("format", to_string(read.format));
+    row("read", vf(c.vertices_in, c.faces_in));
+    if (read.polygons_triangulated) row("polygons triangulated", std::to_string(read.polygons_triangulated));
+    if (read.skipped_primitives) row("skipped primitives", std::to_string(read.skipped_primitives));
+    if (read.skipped_elements) row("skipped elements", std::to_string(read.skipped_elements));
     row("cleaned", vf(c.vertices_out, c.faces_out));
     row("merged vertices", std::to_string(c.vertices_merged));
     row("degenerate faces", std::to_string(c.degenerate_faces));
@@ -114,7 +87,7 @@ std::string info_text(const InfoResult& r) {
     row("unreferenced vertices", std::to_string(c.unreferenced_vertices));
     row("flipped faces", std::to_string(c.faces_flipped));
     if (c.faces_removed_by_repair) row("faces removed by repair", std::to_string(c.faces_removed_by_repair));
-    if (r.prepared.accepted()) {  // the topology is only computed in full for an accepted mesh
+    if (prepared.accepted()) {  // the topology is only computed in full for an accepted mesh
         row("components", std::to_string(c.components));
         row("boundary edges", std::to_string(c.boundary_edges));
         row("boundary loops", std::to_string(c.boundary_loops));
@@ -124,32 +97,29 @@ std::string info_text(const InfoResult& r) {
 }
 
 int run_info(const InfoOptions& o) {
-    const std::vector<Input> inputs = expand_inputs(o.inputs);
+    const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
+    EncodeOptions options;
+    options.bins = o.bins;
+    CheckOptions check;
+    check.simplify = false;
     Progress progress(inputs.size());
     bool any_error = false;
     size_t printed = 0;
     Json meshes = Json::array();
-    parallel_map<InfoResult>(
-        inputs.size(), o.jobs,
-        [&](size_t i) {
-            InfoResult r = inspect(inputs[i], o.bins);
-            progress.tick(r.error.empty() && !r.prepared.accepted());
-            return r;
-        },
-        [&](size_t, const InfoResult& r) {
-            if (!r.error.empty()) {
-                any_error = true;
-                progress.clear();
-                print_error(r.error);
-            }
-            if (o.json) {
-                meshes.push_back(info_json(r));
-            } else if (r.error.empty()) {
-                progress.clear();
-                std::cout << (printed++ ? "\n" : "") << info_text(r);
-                std::cout.flush();
-            }
-        });
+    encode_inputs(inputs, o.jobs, options, check, progress, [&](const std::string& path, const CheckedEncode& c) {
+        if (is_error(c)) {
+            any_error = true;
+            progress.clear();
+            print_error(outcome_reason(path, c));
+        }
+        if (o.json) {
+            meshes.push_back(info_json(path, c));
+        } else if (!is_error(c)) {
+            progress.clear();
+            std::cout << (printed++ ? "\n" : "") << info_text(path, c);
+            std::cout.flush();
+        }
+    });
     progress.finish();
     if (o.json) {
         Json j;

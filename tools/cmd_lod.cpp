@@ -38,7 +38,7 @@ int run_lod(const LodOptions& o) {
 
     const ProgressiveMesh& pm = r.progressive;
     const size_t n = pm.splits.size();
-    const std::vector<size_t> faces = level_faces(pm);
+    const std::vector<size_t> faces = level_face_counts(pm);
 
     std::vector<size_t> chosen;
     if (o.faces_opt->count() > 0) {

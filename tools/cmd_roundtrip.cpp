@@ -1,20 +1,17 @@
 // pmtok roundtrip: encode every mesh, decode the tokens, and check the result is the input exactly.
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "common.hpp"
-#include "util/atomic_file.hpp"
+#include "pmtok/atomic_file.hpp"
 #include "pmtok/error.hpp"
 
 namespace pmtok::cli {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct RoundtripOptions {
     RepairOptions repair;
@@ -27,82 +24,74 @@ struct RoundtripOptions {
     size_t max_tokens = 0;
 };
 
-Json report_line(const MeshOutcome& m) {
+Json report_line(const std::string& path, const CheckedEncode& c) {
     Json j;
-    j["path"] = m.path;
-    j["status"] = to_string(m.status);
-    if (m.reason.empty()) j["reason"] = nullptr;
-    else j["reason"] = m.reason;
-    const bool encoded = m.status == MeshOutcome::Status::exact || m.status == MeshOutcome::Status::mismatch;
-    j["faces"] = encoded ? m.stats.faces : m.faces_in;
-    j["base_faces"] = m.stats.base_faces;
-    j["vsplits"] = m.stats.vsplits;
-    j["tokens"] = m.stats.tokens;
-    j["seconds"] = rounded(m.seconds);
-    if (!m.detail.empty()) j["detail"] = m.detail;
-    if (m.stats.dropped_vsplits) j["dropped_vsplits"] = m.stats.dropped_vsplits;
+    j["path"] = path;
+    j["status"] = c.ok() ? "exact" : to_string(c.outcome);
+    const std::string reason = outcome_reason(path, c);
+    if (reason.empty()) j["reason"] = nullptr;
+    else j["reason"] = reason;
+    const bool encoded = c.outcome == Outcome::ok || c.outcome == Outcome::mismatch;
+    const SequenceStats& stats = encoded ? c.result.stats : SequenceStats{};
+    j["faces"] = encoded ? stats.faces : c.result.prepared.report.faces_in;
+    j["base_faces"] = stats.base_faces;
+    j["vsplits"] = stats.vsplits;
+    j["tokens"] = stats.tokens;
+    j["seconds"] = rounded(c.seconds);
+    if (c.outcome == Outcome::rejected && !c.detail.empty()) j["detail"] = c.detail;
+    if (stats.dropped_vsplits) j["dropped_vsplits"] = stats.dropped_vsplits;
     return j;
 }
 
 int run_roundtrip(const RoundtripOptions& o) {
     const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair);
-    const std::vector<Input> inputs = expand_inputs(o.inputs);
+    const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
+    CheckOptions check;
+    check.verify = true;
 
     // The report is written line by line under a temporary name and renamed when complete.
-    std::ofstream report;
-    std::string report_temp;
-    if (!o.report.empty()) {
-        report_temp = temporary_path_for(o.report);
-        report.open(report_temp, std::ios::trunc);
-        if (!report) throw Failure(kExitInput, o.report + ": cannot open the report file for writing");
+    std::optional<AtomicFileWriter> report;
+    try {
+        if (!o.report.empty()) report.emplace(o.report);
+    } catch (const Error& e) {
+        throw Failure(kExitInput, e.what());
     }
-    struct RemoveTemp {
-        const std::string& path;
-        ~RemoveTemp() {
-            std::error_code ec;
-            if (!path.empty()) fs::remove(path, ec);
-        }
-    } remove_temp{report_temp};
 
     size_t exact = 0, mismatch = 0, errors = 0, tokens = 0, faces = 0, rejected_total = 0;
     std::map<std::string, size_t> rejected;
     double seconds = 0;
     Progress progress(inputs.size());
-    encode_inputs(inputs, o.jobs, eo, true, progress, [&](const MeshOutcome& m) {
-        seconds += m.seconds;
-        switch (m.status) {
-            case MeshOutcome::Status::exact:
-                ++exact;
-                tokens += m.stats.tokens;
-                faces += m.stats.faces;
-                break;
-            case MeshOutcome::Status::rejected:
-                ++rejected_total;
-                ++rejected[m.reason];
-                break;
-            case MeshOutcome::Status::mismatch:
-                ++mismatch;
-                progress.clear();
-                print_error(m.path + ": mismatch: " + m.reason);
-                break;
-            default:
-                ++errors;
-                progress.clear();
-                print_error(m.reason);
-                break;
-        }
-        if (report.is_open()) {
-            report << report_line(m).dump(-1, ' ', false, Json::error_handler_t::replace) << '\n';
-            report.flush();
-        }
-    });
-    progress.finish();
-    if (report.is_open()) {
-        report.close();
-        if (!report) throw Failure(kExitInput, o.report + ": write failed");
-        std::error_code ec;
-        fs::rename(report_temp, o.report, ec);
-        if (ec) throw Failure(kExitInput, o.report + ": cannot rename the report into place: " + ec.message());
+    try {
+        encode_inputs(inputs, o.jobs, eo, check, progress, [&](const std::string& path, const CheckedEncode& c) {
+            seconds += c.seconds;
+            switch (c.outcome) {
+                case Outcome::ok:
+                    ++exact;
+                    tokens += c.result.stats.tokens;
+                    faces += c.result.stats.faces;
+                    break;
+                case Outcome::rejected:
+                    ++rejected_total;
+                    ++rejected[c.reason];
+                    break;
+                case Outcome::mismatch:
+                    ++mismatch;
+                    progress.clear();
+                    print_error(path + ": mismatch: " + outcome_reason(path, c));
+                    break;
+                default:
+                    ++errors;
+                    progress.clear();
+                    print_error(outcome_reason(path, c));
+                    break;
+            }
+            if (report)
+                report->write(report_line(path, c).dump(-1, ' ', false, Json::error_handler_t::replace) + '\n');
+        });
+        progress.finish();
+        if (report) report->commit();
+    } catch (const Error& e) {  // the report could not be written
+        throw Failure(kExitInput, e.what());
     }
 
     const double compression = faces ? double(tokens) / (9.0 * double(faces)) : 0;

@@ -22,7 +22,7 @@ struct StatsOptions {
 
 int run_stats(const StatsOptions& o) {
     const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair);
-    const std::vector<Input> inputs = expand_inputs(o.inputs);
+    const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
 
     size_t accepted = 0, errors = 0, rejected_total = 0;
     size_t faces = 0, base_faces = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0;
@@ -30,13 +30,14 @@ int run_stats(const StatsOptions& o) {
     std::map<std::string, size_t> rejected;
     StageTimes times;
     Progress progress(inputs.size());
-    encode_inputs(inputs, o.jobs, eo, false, progress, [&](const MeshOutcome& m) {
-        times.read += m.times.read;
-        times.prepare += m.times.prepare;
-        times.simplify += m.times.simplify;
-        times.serialize += m.times.serialize;
-        if (m.status == MeshOutcome::Status::accepted) {
-            const SequenceStats& s = m.stats;
+    encode_inputs(inputs, o.jobs, eo, {}, progress, [&](const std::string& path, const CheckedEncode& c) {
+        const StageTimes& t = c.result.times;
+        times.read += t.read;
+        times.prepare += t.prepare;
+        times.simplify += t.simplify;
+        times.serialize += t.serialize;
+        if (c.outcome == Outcome::ok) {
+            const SequenceStats& s = c.result.stats;
             ++accepted;
             faces += s.faces;
             base_faces += s.base_faces;
@@ -46,13 +47,13 @@ int run_stats(const StatsOptions& o) {
             boundary += s.boundary_vsplits;
             dropped += s.dropped_vsplits;
             ratio_sum += s.meshxl_ratio();
-        } else if (m.status == MeshOutcome::Status::rejected) {
+        } else if (c.outcome == Outcome::rejected) {
             ++rejected_total;
-            ++rejected[m.reason];
+            ++rejected[c.reason];
         } else {
             ++errors;
             progress.clear();
-            print_error(m.reason);
+            print_error(outcome_reason(path, c));
         }
     });
     progress.finish();

@@ -10,15 +10,15 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
-#include "util/stopwatch.hpp"
 
 namespace pmtok::cli {
 
 namespace fs = std::filesystem;
-using Clock = SteadyClock;
+using Clock = std::chrono::steady_clock;
 
 void print_error(const std::string& message) {
     std::cout.flush();
@@ -77,66 +77,8 @@ EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t ma
 
 // ---- inputs --------------------------------------------------------------------------------------
 
-namespace {
-
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
-std::string trim(const std::string& s) {
-    size_t b = 0, e = s.size();
-    while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-    return s.substr(b, e - b);
-}
-
-void expand_one(const std::string& arg, bool allow_list, std::vector<Input>& out) {
-    if (allow_list && arg.size() > 1 && arg[0] == '@') {
-        const std::string list = arg.substr(1);
-        std::ifstream in(list);
-        if (!in || fs::is_directory(list)) {
-            out.push_back({list, list + ": cannot read the input list"});
-            return;
-        }
-        std::string line;
-        while (std::getline(in, line)) {
-            line = trim(line);
-            if (line.empty() || line[0] == '#') continue;
-            expand_one(line, false, out);
-        }
-        if (in.bad()) out.push_back({list, list + ": error while reading the input list"});
-        return;
-    }
-    std::error_code ec;
-    if (fs::is_directory(arg, ec)) {
-        std::vector<std::string> found;
-        fs::recursive_directory_iterator it(arg, fs::directory_options::skip_permission_denied, ec), end;
-        for (; !ec && it != end; it.increment(ec)) {
-            std::error_code ec2;
-            if (it->is_regular_file(ec2) && is_mesh_path(it->path().string())) found.push_back(it->path().string());
-        }
-        if (ec) {
-            out.push_back({arg, arg + ": cannot list the directory: " + ec.message()});
-            return;
-        }
-        std::sort(found.begin(), found.end());
-        for (std::string& p : found) out.push_back({std::move(p), {}});
-        return;
-    }
-    out.push_back({arg, {}});
-}
-
-}  // namespace
-
-bool is_mesh_path(const std::string& path) {
-    const std::string ext = lower(fs::path(path).extension().string());
-    return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".gltf" || ext == ".glb";
-}
-
-std::vector<Input> expand_inputs(const std::vector<std::string>& args) {
-    std::vector<Input> out;
-    for (const std::string& a : args) expand_one(a, true, out);
+std::vector<InputPath> expand_mesh_inputs(const std::vector<std::string>& args) {
+    std::vector<InputPath> out = expand_inputs(args);
     if (out.empty()) throw Failure(kExitInput, "no mesh files found in the inputs");
     return out;
 }
@@ -204,117 +146,27 @@ void Progress::draw(bool force) {
     std::fflush(stderr);
 }
 
-// ---- one mesh ------------------------------------------------------------------------------------
+// ---- many meshes ---------------------------------------------------------------------------------
 
-const char* to_string(MeshOutcome::Status status) {
-    switch (status) {
-        case MeshOutcome::Status::exact: return "exact";
-        case MeshOutcome::Status::accepted: return "accepted";
-        case MeshOutcome::Status::rejected: return "rejected";
-        case MeshOutcome::Status::mismatch: return "mismatch";
-        case MeshOutcome::Status::error: return "error";
-    }
-    return "error";
+void encode_inputs(const std::vector<InputPath>& inputs, unsigned jobs, const EncodeOptions& options,
+                   const CheckOptions& check, Progress& progress,
+                   const std::function<void(const std::string& path, const CheckedEncode&)>& in_order) {
+    encode_files_checked(inputs, jobs, options, check, [&](size_t i, CheckedEncode& c) {
+        progress.tick(c.outcome == Outcome::rejected);
+        in_order(inputs[i].path, c);
+    });
 }
 
-MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options, bool verify) {
-    MeshOutcome o;
-    o.path = path;
-    const auto start = Clock::now();
-    auto finish = [&] { o.seconds = seconds_since(start); };
-    EncodeResult r;
-    try {
-        std::error_code ec;
-        if (fs::is_directory(path, ec)) throw Error(ErrorKind::io, path + ": is a directory");
-        r = encode_file(path, options);
-    } catch (const Error& e) {
-        if (e.kind() == ErrorKind::too_long) {
-            o.status = MeshOutcome::Status::rejected;
-            o.reason = "too_long";
-            o.detail = with_path(path, e.what());
-        } else {
-            o.status = MeshOutcome::Status::error;
-            o.reason = with_path(path, e.what());
-        }
-        finish();
-        return o;
-    } catch (const std::bad_alloc&) {
-        o.status = MeshOutcome::Status::error;
-        o.reason = path + ": out of memory";
-        finish();
-        return o;
-    } catch (const std::exception& e) {
-        o.status = MeshOutcome::Status::error;
-        o.reason = path + ": internal error: " + e.what();
-        finish();
-        return o;
+std::string outcome_reason(const std::string& path, const CheckedEncode& c) {
+    switch (c.outcome) {
+        case Outcome::ok: return {};
+        case Outcome::mismatch: return c.detail;
+        case Outcome::error: return with_path(path, c.detail);
+        default: return c.reason;
     }
-    o.times = r.times;
-    o.faces_in = r.prepared.report.faces_in;
-    if (!r.accepted()) {
-        o.status = MeshOutcome::Status::rejected;
-        o.reason = pmtok::to_string(r.prepared.rejection);
-        o.detail = r.prepared.detail;
-        finish();
-        return o;
-    }
-    o.stats = r.stats;
-    o.status = MeshOutcome::Status::accepted;
-    if (verify) {
-        try {
-            const Vocabulary vocab = Vocabulary::reference(options.bins);
-            const QuantizedMesh expected =
-                r.stats.truncated() ? reconstruct(r.progressive, r.stats.vsplits) : r.prepared.mesh;
-            const VerifyResult v = verify_roundtrip(r.tokens, vocab, expected);
-            o.status = v.exact ? MeshOutcome::Status::exact : MeshOutcome::Status::mismatch;
-            if (!v.exact) o.reason = v.problem.empty() ? "the decoded mesh differs" : v.problem;
-        } catch (const Error& e) {  // our own sequence does not replay: that is a mismatch
-            o.status = MeshOutcome::Status::mismatch;
-            o.reason = e.what();
-        } catch (const std::bad_alloc&) {  // no verdict on the sequence
-            o.status = MeshOutcome::Status::error;
-            o.reason = path + ": out of memory while verifying";
-        } catch (const std::exception& e) {
-            o.status = MeshOutcome::Status::error;
-            o.reason = path + ": internal error while verifying: " + e.what();
-        }
-    }
-    finish();
-    return o;
-}
-
-void encode_inputs(const std::vector<Input>& inputs, unsigned jobs, const EncodeOptions& options, bool verify,
-                   Progress& progress, const std::function<void(const MeshOutcome&)>& in_order) {
-    parallel_map<MeshOutcome>(
-        inputs.size(), jobs,
-        [&](size_t i) {
-            MeshOutcome m;
-            if (!inputs[i].error.empty()) {
-                m.path = inputs[i].path;
-                m.status = MeshOutcome::Status::error;
-                m.reason = inputs[i].error;
-            } else {
-                m = encode_outcome(inputs[i].path, options, verify);
-            }
-            progress.tick(m.status == MeshOutcome::Status::rejected);
-            return m;
-        },
-        [&](size_t, const MeshOutcome& m) { in_order(m); });
 }
 
 // ---- mesh output ---------------------------------------------------------------------------------
-
-std::vector<size_t> level_faces(const ProgressiveMesh& pm) {
-    std::vector<size_t> faces(pm.splits.size() + 1);
-    faces[0] = pm.base.faces.size();
-    for (size_t k = 0; k < pm.splits.size(); ++k) faces[k + 1] = faces[k] + pm.splits[k].faces_added();
-    return faces;
-}
-
-size_t finest_level_within(const std::vector<size_t>& level_faces, size_t max_faces) {
-    const auto it = std::upper_bound(level_faces.begin(), level_faces.end(), max_faces);
-    return it == level_faces.begin() ? 0 : size_t(it - level_faces.begin()) - 1;
-}
 
 // Grid coordinates as doubles, for --grid.
 Mesh grid_mesh(const QuantizedMesh& q) {
@@ -327,10 +179,8 @@ Mesh grid_mesh(const QuantizedMesh& q) {
 
 // Checks that `path` names a mesh format write_mesh writes; a usage error otherwise.
 void check_mesh_output(const std::string& path) {
-    const MeshFormat f = format_from_path(path);
-    if (f != MeshFormat::obj && f != MeshFormat::ply && f != MeshFormat::off && f != MeshFormat::stl &&
-        f != MeshFormat::glb)
-        throw Failure(kExitUsage, path + ": unknown output mesh format (use .obj .ply .off .stl or .glb)");
+    if (!is_writable(format_from_path(path)))
+        throw Failure(kExitUsage, path + ": unknown output mesh format (use " + writable_extensions() + ")");
 }
 
 void write_output_mesh(const std::string& path, const QuantizedMesh& q, bool grid) {
@@ -354,29 +204,12 @@ double rounded(double x, int digits) {
     return std::round(x * scale) / scale;
 }
 
-Json to_json(const CleanReport& r) {
+Json to_json(const std::vector<Field>& fields) {
     Json j;
-    j["vertices_in"] = r.vertices_in;
-    j["faces_in"] = r.faces_in;
-    j["vertices_merged"] = r.vertices_merged;
-    j["degenerate_faces"] = r.degenerate_faces;
-    j["duplicate_faces"] = r.duplicate_faces;
-    j["opposite_faces"] = r.opposite_faces;
-    j["unreferenced_vertices"] = r.unreferenced_vertices;
-    j["faces_flipped"] = r.faces_flipped;
-    j["faces_removed_by_repair"] = r.faces_removed_by_repair;
-    j["vertices_out"] = r.vertices_out;
-    j["faces_out"] = r.faces_out;
-    j["components"] = r.components;
-    j["boundary_edges"] = r.boundary_edges;
-    j["boundary_loops"] = r.boundary_loops;
-    j["euler_characteristic"] = r.euler_characteristic;
-    return j;
-}
-
-Json to_json(const SequenceStats& s) {
-    Json j = Json::parse(s.to_json());
-    j["meshxl_ratio"] = rounded(s.meshxl_ratio());
+    for (const Field& f : fields) {
+        if (f.integer) j[f.name] = int64_t(f.value);
+        else j[f.name] = rounded(f.value);
+    }
     return j;
 }
 

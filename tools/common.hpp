@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "pmtok/io.hpp"
 #include "pmtok/pipeline.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/progressive.hpp"
 #include "pmtok/tokens.hpp"
-#include "util/parallel_map.hpp"
 
 namespace pmtok::cli {
 
@@ -79,20 +79,8 @@ inline EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair) {
 unsigned default_jobs();
 
 // ---- inputs --------------------------------------------------------------------------------------
-// One input of a multi-mesh command. `error` is set when the argument itself is broken (an unreadable
-// @list file or directory); a missing mesh file is left to the reader, which names the problem.
-struct Input {
-    std::string path;
-    std::string error;
-};
-
-// True when the path ends in a mesh extension pmtok reads (.obj .ply .off .stl .gltf .glb, any case).
-bool is_mesh_path(const std::string& path);
-
-// Expands arguments in order: a directory becomes its mesh files (recursively, sorted by path), "@FILE"
-// the paths listed in FILE (one per line; blank lines and lines starting with '#' are skipped; each
-// expanded like an argument), anything else is taken as a mesh path.
-std::vector<Input> expand_inputs(const std::vector<std::string>& args);
+// pmtok::expand_inputs, with exit code 2 when the arguments name no mesh at all.
+std::vector<InputPath> expand_mesh_inputs(const std::vector<std::string>& args);
 
 // A mesh path for single-mesh commands: rejects a directory with exit code 2.
 void check_single_mesh_path(const std::string& path);
@@ -117,34 +105,14 @@ private:
     std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-// ---- encoding one mesh of many -------------------------------------------------------------------
-// The outcome of encoding one input, without the heavy data.
-struct MeshOutcome {
-    enum class Status { exact, accepted, rejected, mismatch, error };
-    std::string path;
-    Status status = Status::error;
-    std::string reason;  // rejection reason (to_string(Rejection) or "too_long"), or the problem
-    std::string detail;
-    size_t faces_in = 0;  // faces as read
-    SequenceStats stats;  // when accepted
-    StageTimes times;
-    double seconds = 0;
-};
-const char* to_string(MeshOutcome::Status status);
-
-// encode_file with errors and rejections turned into outcomes; with verify, also the round trip.
-MeshOutcome encode_outcome(const std::string& path, const EncodeOptions& options, bool verify);
-
-// encode_outcome for every input on `jobs` threads (an input that failed to expand is an error
-// outcome), ticking `progress`; in_order receives the outcomes in input order, one at a time.
-void encode_inputs(const std::vector<Input>& inputs, unsigned jobs, const EncodeOptions& options, bool verify,
-                   Progress& progress, const std::function<void(const MeshOutcome&)>& in_order);
-
-// ---- levels of detail ----------------------------------------------------------------------------
-// Face count of every level M0..Mn: each split adds one face per existing side.
-std::vector<size_t> level_faces(const ProgressiveMesh& pm);
-// The finest level with at most `max_faces` faces (M0 when even M0 has more), of level_faces' output.
-size_t finest_level_within(const std::vector<size_t>& level_faces, size_t max_faces);
+// ---- encoding many meshes ------------------------------------------------------------------------
+// pmtok::encode_files_checked, ticking `progress`; in_order gets each input's path and outcome.
+void encode_inputs(const std::vector<InputPath>& inputs, unsigned jobs, const EncodeOptions& options,
+                   const CheckOptions& check, Progress& progress,
+                   const std::function<void(const std::string& path, const CheckedEncode&)>& in_order);
+// What the CLI prints as an outcome's reason: the rejection reason, the mismatch's problem, or the
+// error message starting with the path.
+std::string outcome_reason(const std::string& path, const CheckedEncode& c);
 
 // ---- mesh output ---------------------------------------------------------------------------------
 // Grid coordinates as doubles (for --grid).
@@ -156,8 +124,8 @@ void write_output_mesh(const std::string& path, const QuantizedMesh& q, bool gri
 
 // ---- JSON ----------------------------------------------------------------------------------------
 void print_json(const Json& j);  // pretty-printed on stdout, newline at the end
-Json to_json(const CleanReport& r);
-Json to_json(const SequenceStats& s);
+// A report's fields as an object; ratios rounded to 6 decimals for stable output.
+Json to_json(const std::vector<Field>& fields);
 Json to_json(const StageTimes& t);
 // A double rounded to `digits` decimals, for stable output.
 double rounded(double x, int digits = 6);

@@ -6,10 +6,6 @@
 #include "common.hpp"
 #include "pmtok/error.hpp"
 
-#ifndef PMTOK_VERSION
-#define PMTOK_VERSION "unknown"
-#endif
-
 namespace {
 
 std::string usage_failure(const CLI::App* app, const CLI::Error& e) {
@@ -28,11 +24,12 @@ std::string usage_failure(const CLI::App* app, const CLI::Error& e) {
 
 int main(int argc, char** argv) {
     using namespace pmtok::cli;
-    CLI::App app{"pmtok " PMTOK_VERSION
-                 " - progressive-mesh token sequences: encode triangle meshes as a base mesh plus vertex "
-                 "splits, decode them back, check round trips and measure compression.",
+    const std::string version = std::string("pmtok ") + pmtok::version();
+    CLI::App app{version +
+                     " - progressive-mesh token sequences: encode triangle meshes as a base mesh plus vertex "
+                     "splits, decode them back, check round trips and measure compression.",
                  "pmtok"};
-    app.set_version_flag("--version", "pmtok " PMTOK_VERSION, "Print the version and exit");
+    app.set_version_flag("--version", version, "Print the version and exit");
     app.failure_message(usage_failure);
     app.require_subcommand(1);
     const std::string exit_codes =

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pmtok/io.hpp"
 #include "pmtok/progressive.hpp"
 
 namespace pmtok {
@@ -55,8 +56,5 @@ struct DatasetSummary {
 DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
                              const DatasetOptions& options,
                              const std::function<void(const DatasetProgress&)>& progress = {});
-
-// FNV-1a 64 of a file's bytes: the content hash in the manifest and the augmentation key.
-uint64_t content_hash(const std::string& path);
 
 }  // namespace pmtok

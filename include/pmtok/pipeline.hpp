@@ -2,6 +2,8 @@
 //   read -> prepare (normalize, quantize, clean, validate) -> simplify -> serialize
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,11 @@
 #include "pmtok/tokens.hpp"
 
 namespace pmtok {
+
+// pmtok's version ("0.2.0"), and what token files record as their encoder ("pmtok 0.2.0, engine
+// fast"): sequences depend on both (docs/format.md).
+const char* version();
+std::string encoder_description(Engine engine);
 
 struct EncodeOptions {
     uint32_t bins = 128;
@@ -57,5 +64,58 @@ struct VerifyResult {
 // pmtok::Error(invalid_argument) for an invalid vocabulary.
 VerifyResult verify_roundtrip(const std::vector<Token>& tokens, const Vocabulary& vocab,
                               const QuantizedMesh& expected, bool check_levels = true);
+
+// ---- one input of many: every outcome is a result, never an exception ---------------------------
+// What pmtok roundtrip, pmtok dataset and the Python data loaders do with each input.
+
+enum class Outcome { ok, skipped, rejected, mismatch, error };
+const char* to_string(Outcome outcome);  // "ok", "skipped", "rejected", "mismatch", "error"
+
+struct CheckOptions {
+    bool simplify = true;  // false: stop after prepare(), with no tokens (what pmtok info reports)
+    bool verify = false;   // decode the tokens and prove every level exact (verify_roundtrip)
+    size_t max_faces = 0;  // skip an input with more faces as read (0: no limit)
+    // pmtok dataset's augmentation: variant v > 0 replaces EncodeOptions::augmentation by
+    // random_augmentation(seed, content_hash(path), v). Variant 0 is the input as it is.
+    uint32_t variant = 0;
+    uint64_t seed = 0;
+    bool hash_content = false;  // fill CheckedEncode::content_hash (done anyway for variant > 0)
+};
+
+struct CheckedEncode {
+    // How far the input got: its content hashed (when asked), read (faces_read is set), prepared
+    // (result.prepared.report is set), serialized (result.tokens and stats are set).
+    enum class Stage { start, hashed, read, prepared, serialized };
+    Outcome outcome = Outcome::error;
+    Stage stage = Stage::start;
+    // skipped: "max_faces"; rejected: to_string(Rejection) or "too_long"; mismatch: "verify_failed";
+    // error: to_string(ErrorKind) ("io", "parse", ...), "out_of_memory" or "internal".
+    std::string reason;
+    std::string detail;      // what went wrong and where (an error's message starts with the input's name)
+    size_t faces_read = 0;   // faces as read, before cleaning (0 when reading failed)
+    uint64_t content_hash = 0;
+    bool verified = false;   // ok, and verify_roundtrip proved it
+    EncodeResult result;     // as far as encoding got; tokens and stats when ok
+    double seconds = 0;      // wall time of the whole call
+    bool ok() const { return outcome == Outcome::ok; }
+};
+
+// Reads, encodes and (with check.verify) verifies one input. Errors, rejections, a token budget too
+// small for M0 (rejected, "too_long"), running out of memory and internal errors all become the
+// outcome; nothing is thrown for the input's sake. A truncated sequence is verified against the
+// mesh at its level.
+CheckedEncode encode_file_checked(const std::string& path, const EncodeOptions& options, const CheckOptions& check = {});
+// The same for a mesh already in memory (check.variant and hash_content do not apply); `name` is
+// the input's name in messages.
+CheckedEncode encode_mesh_checked(const Mesh& mesh, const EncodeOptions& options, const CheckOptions& check = {},
+                                  const std::string& name = "<mesh>");
+
+// encode_file_checked for every input, on `jobs` threads (an input whose argument was broken is an
+// error outcome, reason "io", with its message). on_done(i, c) is called for each in
+// increasing i, one call at a time, from the worker that completed the prefix; it may move the
+// data out of `c`, which is freed when on_done returns. An exception from on_done stops the loop
+// and is rethrown once every thread has joined.
+void encode_files_checked(const std::vector<InputPath>& inputs, unsigned jobs, const EncodeOptions& options,
+                          const CheckOptions& check, const std::function<void(size_t, CheckedEncode&)>& on_done);
 
 }  // namespace pmtok

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pmtok/types.hpp"
 
@@ -65,6 +66,8 @@ struct CleanReport {
     size_t boundary_loops = 0;
     long euler_characteristic = 0;      // V - E + F of the result
 };
+// Every field above, in declaration order, under its own name.
+std::vector<Field> fields(const CleanReport& report);
 
 // A similarity transform for data augmentation, applied after normalization and before
 // quantization (quantization then clamps to the grid as usual): rotate about the up axis (y) by

@@ -105,6 +105,37 @@ private:
 // bad base) and refine() (invalid_sequence, bad split).
 QuantizedMesh reconstruct(const ProgressiveMesh& mesh, size_t level = size_t(-1));
 
+// ---- moving the positions of a progressive mesh ---------------------------------------------------
+// Augmentation without simplifying again: the same splits, in the same order, over moved positions.
+// A grid position q becomes, per axis, after the quarter turns about y ((x, z) -> (z, -x), exact):
+//   q' = floor((q + 0.5 - bins / 2) * scale + bins / 2 + shift)
+// i.e. the cell centre is scaled about the grid's centre and shifted (in cells), then quantized again.
+struct GridTransform {
+    int quarter_turns = 0;  // 0..3
+    Vec3 scale{1, 1, 1};    // per axis
+    Vec3 shift{0, 0, 0};    // in cells
+    bool is_identity() const { return quarter_turns % 4 == 0 && scale == Vec3{1, 1, 1} && shift == Vec3{0, 0, 0}; }
+};
+
+// `pm` with every position moved by `t`. The connectivity of every level is unchanged, so the result
+// replays to valid meshes exactly as `pm` does; serialize() puts its M0 in canonical order again.
+// Throws pmtok::Error(invalid_argument) when a position would leave the grid or two positions would
+// fall into one cell (the sequence would not decode); the message names them.
+ProgressiveMesh transform_positions(const ProgressiveMesh& pm, const GridTransform& t);
+
+// Transform number `variant` of the mesh identified by `key` (variant 0: the identity): a random
+// quarter turn, a per-axis scale drawn from [1, max_scale] and reduced where the mesh would not fit
+// the grid, and a shift drawn so that the mesh stays inside it. Scales of at least 1 keep distinct
+// cells distinct, so transform_positions does not refuse these (it would still catch a merge). Like random_augmentation, the numbers
+// depend on (seed, key, variant) alone. Throws Error(invalid_argument) for max_scale < 1.
+GridTransform random_grid_transform(const ProgressiveMesh& pm, uint64_t seed, uint64_t key, uint32_t variant,
+                                    double max_scale = 1.25);
+
+// Face count of every level M0..Mn (each split adds one face per side it has), and the finest level
+// with at most `max_faces` faces (M0 when even M0 has more).
+std::vector<size_t> level_face_counts(const ProgressiveMesh& pm);
+size_t finest_level_within(const std::vector<size_t>& level_face_counts, size_t max_faces);
+
 // Equality of two meshes as sets of oriented faces over positions (face order, vertex order and the
 // starting corner of each face do not matter). bins must agree.
 bool same_mesh(const QuantizedMesh& a, const QuantizedMesh& b);

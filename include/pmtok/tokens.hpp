@@ -61,6 +61,8 @@ struct SequenceStats {
     //  "meshxl_ratio", "without_halfedge_tokens"}: the form token files and the CLI report.
     std::string to_json() const;
 };
+// The fields of to_json(), in its order.
+std::vector<Field> fields(const SequenceStats& stats);
 
 // M0 in canonical order (as the reference's sort_quantized_mesh): vertices ascending by (y, x, z),
 // faces rotated to start at their smallest index, faces sorted lexicographically.

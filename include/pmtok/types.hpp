@@ -21,6 +21,14 @@ struct Mesh {
     std::vector<Triangle> faces;
 };
 
+// One named number of a report (CleanReport, SequenceStats), so that every front lists the same
+// fields under the same names: the CLI's JSON, token files, Python dicts.
+struct Field {
+    const char* name;
+    double value;  // counts are exact (below 2^53)
+    bool integer;  // a count, not a ratio
+};
+
 // A mesh on the integer grid [0, bins)^3.
 struct QuantizedMesh {
     uint32_t bins = 128;

@@ -14,7 +14,8 @@
 #include "pmtok/pipeline.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/token_file.hpp"
-#include "util/atomic_file.hpp"
+#include "pmtok/atomic_file.hpp"
+#include "util/hash.hpp"
 #include "util/json_depth.hpp"
 #include "util/parallel_map.hpp"
 #include "util/stopwatch.hpp"
@@ -24,14 +25,6 @@ using Json = nlohmann::ordered_json;
 
 namespace pmtok {
 namespace {
-
-constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ULL, kFnvPrime = 0x100000001b3ULL;
-
-uint64_t fnv1a(const void* data, size_t n, uint64_t h = kFnvOffset) {
-    const unsigned char* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * kFnvPrime;
-    return h;
-}
 
 std::string hex(uint64_t x) {
     char buf[17];
@@ -72,78 +65,56 @@ struct Unit {
     uint32_t variant;
 };
 
-struct Outcome {
+struct UnitResult {
     Json line;  // the manifest line, without shard and index
     std::vector<Token> tokens;
     bool ok = false;
     size_t faces = 0;
 };
 
-Outcome process(const std::string& path, uint32_t variant, const DatasetOptions& o, const Vocabulary& vocab) {
-    Outcome out;
+// One unit: the library's checked encode, and its manifest line (keys in the order of the steps
+// the unit got through; the format is docs/dataset.md's).
+UnitResult process(const std::string& path, uint32_t variant, const DatasetOptions& o) {
+    EncodeOptions eo;
+    eo.bins = o.bins;
+    eo.engine = o.engine;
+    eo.max_tokens = o.max_tokens;
+    eo.repair = o.repair;
+    eo.repair_max = o.repair_max;
+    CheckOptions check;
+    check.verify = o.verify;
+    check.max_faces = o.max_faces;
+    check.variant = variant;
+    check.seed = o.seed;
+    check.hash_content = true;
+    CheckedEncode c = encode_file_checked(path, eo, check);
+
+    using Stage = CheckedEncode::Stage;
+    UnitResult out;
     Json& j = out.line;
     j["input"] = path;
     j["variant"] = variant;
-    auto finish = [&](const char* status, const std::string& reason) {
-        j["status"] = status;
-        j["reason"] = reason;
-        return std::move(out);
-    };
-    try {
-        const uint64_t hash = content_hash(path);
-        j["hash"] = hex(hash);
-        const Mesh mesh = read_mesh(path);
-        j["faces_read"] = mesh.faces.size();
-        if (o.max_faces && mesh.faces.size() > o.max_faces) return finish("skipped", "max_faces");
-        PrepareOptions po(o.bins);
-        po.augmentation = random_augmentation(o.seed, hash, variant);
-        po.repair = o.repair;
-        po.repair_max = o.repair_max;
-        const Prepared p = prepare(mesh, po);
-        j["repair_removed"] = p.report.faces_removed_by_repair;
-        if (!p.accepted()) {
-            j["detail"] = p.detail;
-            return finish("rejected", to_string(p.rejection));
-        }
-        const ProgressiveMesh pm = simplify(p.mesh, o.engine);
-        SequenceStats st;
-        try {
-            out.tokens = serialize(pm, vocab, o.max_tokens, &st);
-        } catch (const Error& e) {
-            if (e.kind() != ErrorKind::too_long) throw;
-            j["detail"] = e.what();
-            return finish("rejected", "too_long");
-        }
+    if (c.stage >= Stage::hashed) j["hash"] = hex(c.content_hash);
+    if (c.stage >= Stage::read) j["faces_read"] = c.faces_read;
+    if (c.stage >= Stage::prepared) j["repair_removed"] = c.result.prepared.report.faces_removed_by_repair;
+    if (c.stage >= Stage::serialized && c.outcome != Outcome::error) {
+        const SequenceStats& st = c.result.stats;
         j["faces"] = st.faces;
         j["base_faces"] = st.base_faces;
         j["vsplits"] = st.vsplits;
         j["tokens"] = st.tokens;
         j["truncated"] = st.truncated();
-        if (o.verify) {
-            const QuantizedMesh expected = st.truncated() ? reconstruct(pm, st.vsplits) : p.mesh;
-            const VerifyResult v = verify_roundtrip(out.tokens, vocab, expected);
-            if (!v.exact) {
-                out.tokens.clear();
-                j["detail"] = v.problem;
-                return finish("error", "verify_failed");
-            }
-        }
-        out.ok = true;
-        out.faces = st.faces;
-        return finish("ok", "");
-    } catch (const Error& e) {
-        out.tokens.clear();
-        j["detail"] = e.what();
-        return finish("error", to_string(e.kind()));
-    } catch (const std::bad_alloc&) {  // one mesh too big for this machine: the run goes on
-        out.tokens.clear();
-        j["detail"] = path + ": out of memory";
-        return finish("error", "out_of_memory");
-    } catch (const std::exception& e) {
-        out.tokens.clear();
-        j["detail"] = path + ": internal error: " + e.what();
-        return finish("error", "internal");
     }
+    if (!c.ok() && c.outcome != Outcome::skipped) j["detail"] = c.detail;
+    // A sequence that fails its own check is the encoder's fault: an error, not a finding.
+    j["status"] = c.outcome == Outcome::mismatch ? "error" : to_string(c.outcome);
+    j["reason"] = c.reason;
+    if (c.ok()) {
+        out.ok = true;
+        out.faces = c.result.stats.faces;
+        out.tokens = std::move(c.result.tokens);
+    }
+    return out;
 }
 
 // A manifest line. Paths are bytes, JSON is UTF-8: bytes that are not UTF-8 become U+FFFD.
@@ -187,16 +158,6 @@ void count(DatasetSummary& s, const Json& line) {
 }
 
 }  // namespace
-
-uint64_t content_hash(const std::string& path) {
-    FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) io_error(path, "cannot open");
-    uint64_t h = kFnvOffset;
-    char buf[1 << 16];
-    for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) h = fnv1a(buf, n, h);
-    std::fclose(f);
-    return h;
-}
 
 DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
                              const DatasetOptions& o, const std::function<void(const DatasetProgress&)>& progress) {
@@ -261,9 +222,9 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
             }
         } else {
             // An exception from a unit or from `progress` stops every worker and is rethrown once joined.
-            std::vector<Outcome> results = parallel_map<Outcome>(last - first, o.jobs, [&](size_t i) {
+            std::vector<UnitResult> results = parallel_map<UnitResult>(last - first, o.jobs, [&](size_t i) {
                 const Unit& unit = units[first + i];
-                Outcome r = process(inputs[unit.input], unit.variant, o, vocab);
+                UnitResult r = process(inputs[unit.input], unit.variant, o);
                 std::lock_guard<std::mutex> lock(mutex);  // progress as units finish, in any order
                 ++prog.done;
                 prog.rejected += r.line["status"] == "rejected";
@@ -275,7 +236,7 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
 
             std::vector<uint16_t> tokens;
             std::vector<uint64_t> offsets{0};
-            for (Outcome& r : results) {
+            for (UnitResult& r : results) {
                 if (r.ok) {
                     r.line["shard"] = shard;
                     r.line["index"] = offsets.size() - 1;

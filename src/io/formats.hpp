@@ -26,8 +26,8 @@ Mesh read_ply(const std::string& path, std::string_view data, ReadReport& report
 Mesh read_off(const std::string& path, std::string_view data, ReadReport& report);
 Mesh read_stl(const std::string& path, std::string_view data, ReadReport& report);
 // binary: the data is a .glb container, otherwise .gltf JSON. External buffers are looked up next
-// to path.
-Mesh read_gltf(const std::string& path, std::string_view data, bool binary, ReadReport& report);
+// to path, or refused (unsupported) when in_memory (path is then only a name for messages).
+Mesh read_gltf(const std::string& path, std::string_view data, bool binary, bool in_memory, ReadReport& report);
 
 // Writers: the mesh has already been checked (every index < positions.size()).
 std::string encode_obj(const Mesh& mesh);

@@ -126,7 +126,8 @@ uint32_t unsigned_component(const unsigned char* p, int type) {
 // Things tinygltf's file system callbacks need: where the glTF file is, and what went wrong.
 struct FsContext {
     std::string base_dir;
-    std::string refused;  // a referenced file outside base_dir, which is not read
+    bool in_memory = false;  // read from bytes: no file system to look buffers up in
+    std::string refused;     // a referenced file outside base_dir (or any, in memory), which is not read
 };
 
 // Whether a relative path stays below its directory: not absolute, no ".." component. A dataset of
@@ -152,6 +153,10 @@ bool is_image_path(const std::string& p) {
 
 bool fs_file_exists(const std::string& abs, void* user) {
     auto* ctx = static_cast<FsContext*>(user);
+    if (ctx->in_memory) {
+        ctx->refused = abs;
+        return false;
+    }
     // tinygltf also tries the current directory; only the glTF file's directory counts.
     const size_t n = ctx->base_dir.size();
     if (n > 0 && (abs.compare(0, n, ctx->base_dir) != 0 || (abs.size() > n && abs[n] != '/'))) return false;
@@ -560,7 +565,7 @@ private:
 
 }  // namespace
 
-Mesh read_gltf(const std::string& path, std::string_view data, bool binary, ReadReport& report) {
+Mesh read_gltf(const std::string& path, std::string_view data, bool binary, bool in_memory, ReadReport& report) {
     if (data.size() > UINT32_MAX) fail(ErrorKind::unsupported, path, "glTF files of 4 GiB or more are not supported");
     const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
     // The content decides when the extension lies (a .gltf that is a GLB container, or the reverse).
@@ -590,7 +595,8 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
         binary ? data.substr(20, std::min<size_t>(load<uint32_t>(bytes + 12), data.size() - 20)) : data;
     check_json_depth(json, path);
     FsContext ctx;
-    {
+    ctx.in_memory = in_memory;
+    if (!in_memory) {
         size_t slash = path.find_last_of('/');
         ctx.base_dir = slash == std::string::npos ? std::string() : path.substr(0, slash);
     }
@@ -626,6 +632,11 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, Read
                 fail(ErrorKind::unsupported, path,
                      std::string("uses extension ") + ext + " (compressed geometry is not supported)");
             }
+        }
+        if (!ctx.refused.empty() && in_memory) {
+            fail(ErrorKind::unsupported, path,
+                 "refers to the external file '" + ctx.refused +
+                     "', which cannot be read from memory (read the file by path, or embed its buffers)");
         }
         if (!ctx.refused.empty()) {
             fail(ErrorKind::unsupported, path,

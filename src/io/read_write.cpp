@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -15,7 +16,8 @@
 
 #include "io/formats.hpp"
 #include "pmtok/io.hpp"
-#include "util/atomic_file.hpp"
+#include "pmtok/atomic_file.hpp"
+#include "util/hash.hpp"
 
 namespace pmtok {
 
@@ -158,41 +160,26 @@ private:
 }  // namespace
 }  // namespace io
 
-MeshFormat format_from_path(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return MeshFormat::unknown;
-    std::string ext;
-    for (size_t i = dot + 1; i < path.size(); ++i) ext += io::ascii_lower(path[i]);
-    if (ext == "obj") return MeshFormat::obj;
-    if (ext == "ply") return MeshFormat::ply;
-    if (ext == "off") return MeshFormat::off;
-    if (ext == "stl") return MeshFormat::stl;
-    if (ext == "gltf") return MeshFormat::gltf;
-    if (ext == "glb") return MeshFormat::glb;
-    return MeshFormat::unknown;
+namespace {
+
+struct FormatName {
+    MeshFormat format;
+    const char* name;
+};
+constexpr FormatName kFormats[] = {{MeshFormat::obj, "obj"}, {MeshFormat::ply, "ply"},   {MeshFormat::off, "off"},
+                                   {MeshFormat::stl, "stl"}, {MeshFormat::gltf, "gltf"}, {MeshFormat::glb, "glb"}};
+
+std::string extensions(bool (*keep)(MeshFormat)) {
+    std::string s;
+    for (const FormatName& f : kFormats)
+        if (keep(f.format)) s += (s.empty() ? "." : " .") + std::string(f.name);
+    return s;
 }
 
-const char* to_string(MeshFormat format) {
-    switch (format) {
-        case MeshFormat::unknown: return "unknown";
-        case MeshFormat::obj: return "obj";
-        case MeshFormat::ply: return "ply";
-        case MeshFormat::off: return "off";
-        case MeshFormat::stl: return "stl";
-        case MeshFormat::gltf: return "gltf";
-        case MeshFormat::glb: return "glb";
-    }
-    return "unknown";
-}
-
-Mesh read_mesh(const std::string& path, ReadReport* report) {
-    const MeshFormat format = format_from_path(path);
-    if (format == MeshFormat::unknown) {
-        io::fail(ErrorKind::unsupported, path, "unknown file extension (expected .obj .ply .off .stl .gltf or .glb)");
-    }
-    const io::FileData file(path);
-    const std::string_view data = file.view();
+Mesh read_bytes(const std::string& path, std::string_view data, MeshFormat format, bool in_memory,
+                ReadReport* report) {
+    if (!is_readable(format))
+        io::fail(ErrorKind::unsupported, path, "unknown mesh format (expected " + readable_extensions() + ")");
     if (data.empty()) io::parse_error(path, "empty file");
     ReadReport r;
     r.format = format;
@@ -203,8 +190,8 @@ Mesh read_mesh(const std::string& path, ReadReport* report) {
             case MeshFormat::ply: mesh = io::read_ply(path, data, r); break;
             case MeshFormat::off: mesh = io::read_off(path, data, r); break;
             case MeshFormat::stl: mesh = io::read_stl(path, data, r); break;
-            case MeshFormat::gltf: mesh = io::read_gltf(path, data, false, r); break;
-            case MeshFormat::glb: mesh = io::read_gltf(path, data, true, r); break;
+            case MeshFormat::gltf: mesh = io::read_gltf(path, data, false, in_memory, r); break;
+            case MeshFormat::glb: mesh = io::read_gltf(path, data, true, in_memory, r); break;
             case MeshFormat::unknown: break;
         }
     } catch (const std::bad_alloc&) {
@@ -214,6 +201,56 @@ Mesh read_mesh(const std::string& path, ReadReport* report) {
     }
     if (report) *report = r;
     return mesh;
+}
+
+}  // namespace
+
+MeshFormat format_from_name(const std::string& name) {
+    std::string lower;
+    for (size_t i = !name.empty() && name[0] == '.'; i < name.size(); ++i) lower += io::ascii_lower(name[i]);
+    for (const FormatName& f : kFormats)
+        if (lower == f.name) return f.format;
+    return MeshFormat::unknown;
+}
+
+MeshFormat format_from_path(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return MeshFormat::unknown;
+    return format_from_name(path.substr(dot + 1));
+}
+
+const char* to_string(MeshFormat format) {
+    for (const FormatName& f : kFormats)
+        if (f.format == format) return f.name;
+    return "unknown";
+}
+
+bool is_readable(MeshFormat format) { return format != MeshFormat::unknown; }
+bool is_writable(MeshFormat format) { return format != MeshFormat::unknown && format != MeshFormat::gltf; }
+std::string readable_extensions() { return extensions(&is_readable); }
+std::string writable_extensions() { return extensions(&is_writable); }
+
+Mesh read_mesh(const std::string& path, ReadReport* report) {
+    const MeshFormat format = format_from_path(path);
+    if (format == MeshFormat::unknown)
+        io::fail(ErrorKind::unsupported, path, "unknown file extension (expected " + readable_extensions() + ")");
+    const io::FileData file(path);
+    return read_bytes(path, file.view(), format, false, report);
+}
+
+Mesh read_mesh_from_memory(std::string_view bytes, MeshFormat format, const std::string& name, ReadReport* report) {
+    return read_bytes(name, bytes, format, true, report);
+}
+
+uint64_t content_hash(const std::string& path) {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) io::fail(ErrorKind::io, path, "cannot open");
+    uint64_t h = kFnvOffset;
+    char buf[1 << 16];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) h = fnv1a(buf, n, h);
+    std::fclose(f);
+    return h;
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
@@ -240,7 +277,7 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
             io::fail(ErrorKind::invalid_argument, path, "writing .gltf is not supported (write .glb)");
         case MeshFormat::unknown:
             io::fail(ErrorKind::invalid_argument, path,
-                     "unknown file extension for writing (expected .obj .ply .off .stl or .glb)");
+                     "unknown file extension for writing (expected " + writable_extensions() + ")");
     }
     write_file_atomically(path, bytes);
 }

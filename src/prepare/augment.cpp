@@ -1,28 +1,12 @@
 #include "pmtok/prepare.hpp"
+#include "util/random.hpp"
 
 namespace pmtok {
-namespace {
-
-// splitmix64: tiny, well mixed, and identical everywhere (std distributions are not portable).
-uint64_t mix(uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
-
-struct Stream {
-    uint64_t state;
-    uint64_t next() { return mix(state++); }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1.0p-53; }
-};
-
-}  // namespace
 
 Augmentation random_augmentation(uint64_t seed, uint64_t key, uint32_t variant) {
     Augmentation a;
     if (variant == 0) return a;
-    Stream rng{mix(mix(seed) ^ key) ^ mix(variant)};
+    RandomStream rng = RandomStream::of(seed, key, variant);
     a.quarter_turns = int(rng.next() >> 62);
     a.scale = rng.uniform(0.9, 1.1);
     for (double& s : a.shift) s = rng.uniform(-0.1, 0.1);

@@ -261,4 +261,23 @@ Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail
     return why;
 }
 
+std::vector<Field> fields(const CleanReport& r) {
+    auto count = [](const char* name, double n) { return Field{name, n, true}; };
+    return {count("vertices_in", double(r.vertices_in)),
+            count("faces_in", double(r.faces_in)),
+            count("vertices_merged", double(r.vertices_merged)),
+            count("degenerate_faces", double(r.degenerate_faces)),
+            count("duplicate_faces", double(r.duplicate_faces)),
+            count("opposite_faces", double(r.opposite_faces)),
+            count("unreferenced_vertices", double(r.unreferenced_vertices)),
+            count("faces_flipped", double(r.faces_flipped)),
+            count("faces_removed_by_repair", double(r.faces_removed_by_repair)),
+            count("vertices_out", double(r.vertices_out)),
+            count("faces_out", double(r.faces_out)),
+            count("components", double(r.components)),
+            count("boundary_edges", double(r.boundary_edges)),
+            count("boundary_loops", double(r.boundary_loops)),
+            count("euler_characteristic", double(r.euler_characteristic))};
+}
+
 }  // namespace pmtok

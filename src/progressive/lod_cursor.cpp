@@ -101,4 +101,16 @@ bool same_mesh(const QuantizedMesh& a, const QuantizedMesh& b) {
     return canonical_faces(a) == canonical_faces(b);
 }
 
+std::vector<size_t> level_face_counts(const ProgressiveMesh& pm) {
+    std::vector<size_t> faces(pm.splits.size() + 1);
+    faces[0] = pm.base.faces.size();
+    for (size_t k = 0; k < pm.splits.size(); ++k) faces[k + 1] = faces[k] + pm.splits[k].faces_added();
+    return faces;
+}
+
+size_t finest_level_within(const std::vector<size_t>& level_face_counts, size_t max_faces) {
+    const auto it = std::upper_bound(level_face_counts.begin(), level_face_counts.end(), max_faces);
+    return it == level_face_counts.begin() ? 0 : size_t(it - level_face_counts.begin()) - 1;
+}
+
 }  // namespace pmtok

@@ -64,16 +64,24 @@ SequenceStats plan(const ProgressiveMesh& pm, size_t max_tokens) {
 
 }  // namespace
 
+std::vector<Field> fields(const SequenceStats& s) {
+    auto count = [](const char* name, size_t n) { return Field{name, double(n), true}; };
+    return {count("faces", s.faces),
+            count("base_faces", s.base_faces),
+            count("vsplits", s.vsplits),
+            count("boundary_vsplits", s.boundary_vsplits),
+            count("dropped_vsplits", s.dropped_vsplits),
+            count("tokens", s.tokens),
+            Field{"meshxl_ratio", s.meshxl_ratio(), false},
+            count("without_halfedge_tokens", s.without_halfedge_tokens())};
+}
+
 std::string SequenceStats::to_json() const {
     nlohmann::ordered_json j;
-    j["faces"] = faces;
-    j["base_faces"] = base_faces;
-    j["vsplits"] = vsplits;
-    j["boundary_vsplits"] = boundary_vsplits;
-    j["dropped_vsplits"] = dropped_vsplits;
-    j["tokens"] = tokens;
-    j["meshxl_ratio"] = meshxl_ratio();
-    j["without_halfedge_tokens"] = without_halfedge_tokens();
+    for (const Field& f : fields(*this)) {
+        if (f.integer) j[f.name] = uint64_t(f.value);
+        else j[f.name] = f.value;
+    }
     return j.dump();
 }
 

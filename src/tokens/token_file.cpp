@@ -16,7 +16,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
-#include "util/atomic_file.hpp"
+#include "pmtok/atomic_file.hpp"
 #include "util/json_depth.hpp"
 
 namespace pmtok {

@@ -14,11 +14,12 @@ namespace pmtok {
 
 // Runs work(i) for i in [0, n) on `jobs` threads and hands each result to in_order(i, result) in
 // increasing i (as soon as every earlier result has been handed over), from whichever thread finished
-// it, one call at a time. Returns the results in input order. An exception thrown by work or in_order
+// it, one call at a time; in_order may change or move out the result it gets. Returns the results
+// in input order. An exception thrown by work or in_order
 // stops the loop and is rethrown after every thread has joined.
 template <class R>
 std::vector<R> parallel_map(size_t n, unsigned jobs, const std::function<R(size_t)>& work,
-                            const std::function<void(size_t, const R&)>& in_order = {}) {
+                            const std::function<void(size_t, R&)>& in_order = {}) {
     std::vector<R> results(n);
     std::vector<char> ready(n, 0);
     std::atomic<size_t> next{0};

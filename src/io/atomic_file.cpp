@@ -1,4 +1,4 @@
-#include "util/atomic_file.hpp"
+#include "pmtok/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -46,27 +46,47 @@ std::string temporary_path_for(const std::string& path) {
 
 bool is_temporary_name(const std::string& filename) { return filename.find(kTemporaryMark) != std::string::npos; }
 
-void write_file_atomically(const std::string& path, const std::string& bytes) {
-    std::string tmp;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        tmp = temporary_path_for(path);
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);  // 0666 minus the umask
-        if (fd < 0 && errno != EEXIST) break;
+AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
+    for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
+        temporary_ = temporary_path_for(path);
+        fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);  // 0666 minus the umask
+        if (fd_ < 0 && errno != EEXIST) break;
     }
-    if (fd < 0) fail(path, "cannot create temporary file " + tmp, errno);
-    auto abandon = [&](const char* what) {
-        const int e = errno;
-        if (fd >= 0) ::close(fd);
-        ::unlink(tmp.c_str());
-        fail(path, what, e);
-    };
-    if (!write_all(fd, bytes.data(), bytes.size())) abandon("write error");
-    if (::fsync(fd) != 0) abandon("cannot flush to disk");
-    const int closed = ::close(fd);
-    fd = -1;
+    if (fd_ < 0) fail(path, "cannot create temporary file " + temporary_, errno);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+    if (fd_ < 0) return;
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+}
+
+void AtomicFileWriter::write(std::string_view bytes) {
+    if (fd_ < 0) throw Error(ErrorKind::io, path_ + ": written after commit");
+    if (!write_all(fd_, bytes.data(), bytes.size())) abandon("write error");
+}
+
+void AtomicFileWriter::commit() {
+    if (fd_ < 0) throw Error(ErrorKind::io, path_ + ": committed twice");
+    if (::fsync(fd_) != 0) abandon("cannot flush to disk");
+    const int closed = ::close(fd_);
+    fd_ = -1;
     if (closed != 0) abandon("write error");
-    if (::rename(tmp.c_str(), path.c_str()) != 0) abandon("cannot rename the temporary file into place");
+    if (::rename(temporary_.c_str(), path_.c_str()) != 0) abandon("cannot rename the temporary file into place");
+}
+
+void AtomicFileWriter::abandon(const char* what) {
+    const int e = errno;
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    ::unlink(temporary_.c_str());
+    fail(path_, what, e);
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+    AtomicFileWriter file(path);
+    file.write(bytes);
+    file.commit();
 }
 
 }  // namespace pmtok
