@@ -32,12 +32,21 @@ enum class DecodeError {
     grid_full,           // a vsplit cannot start: every grid position is taken
     eos_in_base,         // <eos> before <sep>: M0 is not finished (added last to keep the values)
     base_face_blocked,   // no M0 face can be finished from this coordinate on (every completion repeats
-                         // a position or reuses a directed edge; only in a crowded grid)
+                         // a position or reuses a directed edge; only in a crowded grid), or with a
+                         // token budget, every completion would touch M0 at a lone vertex
+    over_budget,         // with DecoderOptions::max_tokens: the sequence could not end within the budget
 };
 const char* to_string(DecodeError error);
 
 struct DecoderOptions {
     bool canonical_base = false;  // reject an M0 that is not in canonical order (for dataset checks)
+    // A token budget for sampling (0: none). The decoder then refuses, and the mask leaves out, every
+    // token after which the sequence could not end with <eos> within max_tokens tokens: a face starts
+    // only with room for its 9 tokens, <sep> and <eos>; a vsplit only with room for 12 tokens (it may
+    // take 10) and <eos>. So that <sep> is possible after every face, M0 then stays an oriented
+    // manifold face by face: a face must share an edge with M0 at each corner M0 already has (no
+    // face may touch M0 at a lone vertex). Sequences that grow M0 through such a state are refused.
+    size_t max_tokens = 0;
 };
 
 struct FeedResult {

@@ -17,7 +17,9 @@ public:
     static constexpr uint32_t kNil = ~uint32_t(0);
     enum class Verdict { ok, degenerate, edge_conflict, blocked };
 
-    explicit BaseBuilder(uint32_t bins = 0) : bins_(bins), occupancy_(bins) {}
+    // strict: M0 must stay an oriented manifold after every face (the decoder's token-budget mode):
+    // each corner that is already a vertex must share an edge of the new face with M0.
+    explicit BaseBuilder(uint32_t bins = 0, bool strict = false) : bins_(bins), strict_(strict), occupancy_(bins) {}
 
     const std::vector<GridPoint>& positions() const { return positions_; }
     const std::vector<Triangle>& faces() const { return faces_; }
@@ -48,8 +50,23 @@ private:
     bool can_finish(GridPoint face[3], int corner, int known) const;
     uint64_t fresh(const GridPoint face[3], int corner, int known) const;  // in the region of the prefix
     bool edge_free(uint32_t a, uint32_t b) const;
+    bool has_edge(uint32_t a, uint32_t b) const { return !edge_free(a, b); }
+
+    // ---- strict mode ----
+    // M0 is a manifold, so a vertex on the border has one border edge in and one out: u -> v with
+    // no v -> u (into v), and v -> w with no w -> v (out of v). kNil for an interior or new vertex.
+    uint32_t border_in(uint32_t v) const { return v == kNil || v >= border_in_.size() ? kNil : border_in_[v]; }
+    uint32_t border_out(uint32_t v) const { return v == kNil || v >= border_out_.size() ? kNil : border_out_[v]; }
+    // A whole face keeps M0 manifold: at each corner v that is a vertex, the next corner n has
+    // n -> v or the previous p has v -> p (the face shares that edge, so it joins v's one fan).
+    bool strict_face_ok(const GridPoint face[3]) const;
+    bool strict_can_finish(GridPoint face[3], int corner, int known) const;
+    // Whether some completion goes through a fresh position at `corner`, given the corners before.
+    bool strict_fresh_route(const GridPoint face[3], int corner) const;
 
     uint32_t bins_;
+    bool strict_;
+    std::vector<uint32_t> border_in_, border_out_;  // strict mode only
     std::vector<GridPoint> positions_;
     std::vector<Triangle> faces_;
     FlatMap64<uint32_t> index_;           // position -> vertex

@@ -35,6 +35,7 @@ const char* to_string(DecodeError e) {
         case DecodeError::r_not_neighbor: return "r_not_neighbor";
         case DecodeError::t_occupied: return "t_occupied";
         case DecodeError::grid_full: return "grid_full";
+        case DecodeError::over_budget: return "over_budget";
     }
     return "unknown";
 }
@@ -70,7 +71,7 @@ struct Decoder::State {
     size_t vocab_size;
     mutable uint32_t found = kNil;  // the vertex check() matched at slots 2, 5, 8; advance() reuses it
 
-    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o), builder(v.bins) {
+    State(const Vocabulary& v, DecoderOptions o) : vocab(v), options(o), builder(v.bins, o.max_tokens > 0) {
         vocab.validate();
         vocab_size = vocab.size();
     }
@@ -185,7 +186,28 @@ struct Decoder::State {
 
     // ---- the one verdict ---------------------------------------------------------------------
 
+    // With a budget: can `needed` more tokens, this one included, still be taken?
+    bool within_budget(size_t needed) const { return options.max_tokens == 0 || position + needed <= options.max_tokens; }
+    // The budget's verdict on starting a face (9 tokens, then <sep> <eos>), a vsplit (12, then <eos>),
+    // or the sequence (<bos>, a face, <sep>, <eos>); what is started can always be finished.
+    bool budget_allows(Token t) const {
+        if (options.max_tokens == 0) return true;
+        switch (phase) {
+            case Phase::start: return within_budget(12);
+            case Phase::base: return t == vocab.sep ? within_budget(2) : slot != 0 || within_budget(11);
+            case Phase::splits: return t == vocab.eos || slot != 0 || within_budget(13);
+            case Phase::done: return true;
+        }
+        return true;
+    }
+
     DecodeError check(Token t) const {
+        const DecodeError e = check_rules(t);
+        if (e == DecodeError::none && !budget_allows(t)) return DecodeError::over_budget;
+        return e;
+    }
+
+    DecodeError check_rules(Token t) const {
         if (t >= vocab_size) return DecodeError::out_of_vocabulary;
         const bool coord = vocab.is_coord(t);
         switch (phase) {
@@ -328,16 +350,19 @@ struct Decoder::State {
         std::fill(mask, mask + (vocab_size + 63) / 64, 0);
         switch (phase) {
             case Phase::done: return;
-            case Phase::start: allow(mask, vocab.bos); return;
+            case Phase::start:
+                if (budget_allows(vocab.bos)) allow(mask, vocab.bos);
+                return;
             case Phase::base:
-                if (slot == 0 && check_sep() == DecodeError::none) allow(mask, vocab.sep);
+                if (slot == 0 && check_sep() == DecodeError::none && budget_allows(vocab.sep)) allow(mask, vocab.sep);
+                if (slot == 0 && !within_budget(11)) return;  // no room for another face
                 return allow_base_coords(mask);
             case Phase::splits: break;
         }
         switch (slot) {
             case 0:
                 allow(mask, vocab.eos);
-                if (grid_full()) return;
+                if (grid_full() || !within_budget(13)) return;
                 for (uint16_t x : occupancy.xs()) allow(mask, vocab.coord(x));
                 return;
             case 3: case 4: case 5:

@@ -1,0 +1,381 @@
+// Reading and encoding meshes, and progressive meshes as Python objects.
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "errors.hpp"
+#include "pmtok/error.hpp"
+#include "pmtok/io.hpp"
+#include "pmtok/pipeline.hpp"
+
+namespace pmtok::python {
+namespace {
+
+// What encode(), encode_file() and encode_bytes() return: arrays made once, the rest on request.
+struct PyEncodeResult {
+    py::array_t<uint16_t> tokens;
+    py::array_t<uint16_t> grid_vertices;
+    py::array_t<int64_t> faces;
+    py::dict stats, report, read_report, times;
+    std::shared_ptr<const ProgressiveMesh> progressive;
+    uint32_t bins = 128;
+    std::string engine;
+};
+
+Augmentation to_augmentation(const py::object& a) {
+    if (a.is_none()) return {};
+    return a.cast<Augmentation>();
+}
+
+EncodeOptions encode_options(uint32_t bins, const std::string& engine, const py::object& max_tokens, bool repair,
+                             double repair_max, const py::object& augmentation) {
+    EncodeOptions o;
+    o.bins = bins;
+    o.engine = engine_from_string(engine);
+    o.max_tokens = max_tokens.is_none() ? 0 : max_tokens.cast<size_t>();
+    o.repair = repair;
+    o.repair_max = repair_max;
+    o.augmentation = to_augmentation(augmentation);
+    return o;
+}
+
+// Raises MeshRejected for a rejection; otherwise the result as Python objects.
+PyEncodeResult finish(EncodeResult&& r, const EncodeOptions& o, const std::string& name) {
+    if (!r.accepted())
+        throw Rejected(name + ": rejected: " + to_string(r.prepared.rejection) +
+                           (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"),
+                       to_string(r.prepared.rejection), r.prepared.detail);
+    PyEncodeResult p;
+    p.tokens = from_tokens(r.tokens);
+    p.grid_vertices = from_grid_points(r.prepared.mesh.positions);
+    p.faces = from_triangles(r.prepared.mesh.faces);
+    p.stats = to_dict(fields(r.stats));
+    p.report = to_dict(fields(r.prepared.report));
+    p.read_report["format"] = to_string(r.read.format);
+    p.read_report["polygons_triangulated"] = r.read.polygons_triangulated;
+    p.read_report["skipped_primitives"] = r.read.skipped_primitives;
+    p.read_report["skipped_elements"] = r.read.skipped_elements;
+    p.times["read"] = r.times.read;
+    p.times["prepare"] = r.times.prepare;
+    p.times["simplify"] = r.times.simplify;
+    p.times["serialize"] = r.times.serialize;
+    p.progressive = std::make_shared<const ProgressiveMesh>(std::move(r.progressive));
+    p.bins = o.bins;
+    p.engine = to_string(o.engine);
+    return p;
+}
+
+MeshFormat format_argument(const std::string& format) {
+    const MeshFormat f = format_from_name(format);
+    if (!is_readable(f))
+        throw py::value_error("format: unknown mesh format '" + format + "' (expected one of " + readable_extensions() + ")");
+    return f;
+}
+
+std::string bytes_of(const py::bytes& data) { return std::string(data); }
+
+// A number for all three axes, or three numbers.
+Vec3 axis_values(const py::object& o, const char* what) {
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+    if (!a || (a.size() != 1 && a.size() != 3))
+        throw py::value_error(std::string(what) + ": expected a number or 3 numbers");
+    const double* p = a.data();
+    return a.size() == 1 ? Vec3{p[0], p[0], p[0]} : Vec3{p[0], p[1], p[2]};
+}
+
+GridTransform grid_transform(int quarter_turns, const py::object& scale, const py::object& shift) {
+    GridTransform t;
+    t.quarter_turns = quarter_turns;
+    t.scale = axis_values(scale, "scale");
+    t.shift = axis_values(shift, "shift");
+    return t;
+}
+
+py::dict transform_dict(const GridTransform& t) {
+    py::dict d;
+    d["quarter_turns"] = t.quarter_turns;
+    d["scale"] = py::make_tuple(t.scale[0], t.scale[1], t.scale[2]);
+    d["shift"] = py::make_tuple(t.shift[0], t.shift[1], t.shift[2]);
+    return d;
+}
+
+}  // namespace
+
+void bind_encode(py::module_& m) {
+    py::class_<Augmentation>(m, "Augmentation", R"doc(
+A similarity transform applied after normalization and before quantization (so the mesh is
+simplified again): rotate about the up axis (y) by ``quarter_turns`` x 90 degrees, scale uniformly
+by ``scale``, then add ``shift`` (in the normalized [-1, 1] cube). See also
+:meth:`ProgressiveMesh.augmented`, which moves a stored progressive mesh without simplifying again.)doc")
+        .def(py::init([](int quarter_turns, double scale, std::array<double, 3> shift) {
+                 Augmentation a;
+                 a.quarter_turns = quarter_turns;
+                 a.scale = scale;
+                 a.shift = shift;
+                 return a;
+             }),
+             py::arg("quarter_turns") = 0, py::arg("scale") = 1.0, py::arg("shift") = std::array<double, 3>{0, 0, 0})
+        .def_readwrite("quarter_turns", &Augmentation::quarter_turns)
+        .def_readwrite("scale", &Augmentation::scale)
+        .def_readwrite("shift", &Augmentation::shift)
+        .def("is_identity", &Augmentation::is_identity)
+        .def("__repr__", [](const Augmentation& a) {
+            return "Augmentation(quarter_turns=" + std::to_string(a.quarter_turns) + ", scale=" +
+                   std::string(py::repr(py::float_(a.scale))) + ", shift=(" + std::string(py::repr(py::float_(a.shift[0]))) +
+                   ", " + std::string(py::repr(py::float_(a.shift[1]))) + ", " +
+                   std::string(py::repr(py::float_(a.shift[2]))) + "))";
+        });
+
+    m.def("random_augmentation", &random_augmentation, py::arg("seed"), py::arg("key"), py::arg("variant"),
+          R"doc(Augmentation number ``variant`` of the input identified by ``key`` (pmtok dataset uses the file's
+content hash). Variant 0 is the identity; others draw a quarter turn, a scale in [0.9, 1.1] and a
+shift in [-0.1, 0.1] per axis from (seed, key, variant) alone, the same on every platform.)doc");
+
+    m.def("content_hash", &content_hash, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
+          "FNV-1a 64 of a file's bytes: pmtok dataset's content hash and augmentation key.");
+
+    m.def(
+        "read_mesh",
+        [](const std::string& path) {
+            Mesh mesh;
+            {
+                py::gil_scoped_release release;
+                mesh = read_mesh(path);
+            }
+            return py::make_tuple(from_positions(mesh.positions), from_triangles(mesh.faces));
+        },
+        py::arg("path"), R"doc(Reads a triangle soup: ``(vertices float64 (N, 3), faces int64 (M, 3))``.
+
+Formats by extension: .obj .ply .off .stl .gltf .glb. Polygons are fan-triangulated; positions are
+as stored (nothing is merged). Raises ReadError (an OSError) when the file cannot be read,
+ParseError or UnsupportedError (ValueErrors) when its content is malformed or unsupported.)doc");
+
+    m.def(
+        "read_mesh_bytes",
+        [](const py::bytes& data, const std::string& format, const std::string& name) {
+            const MeshFormat f = format_argument(format);
+            const std::string bytes = bytes_of(data);
+            Mesh mesh;
+            {
+                py::gil_scoped_release release;
+                mesh = read_mesh_from_memory(bytes, f, name);
+            }
+            return py::make_tuple(from_positions(mesh.positions), from_triangles(mesh.faces));
+        },
+        py::arg("data"), py::arg("format"), py::arg("name") = "<memory>",
+        R"doc(Reads a mesh from bytes (an archive member, an object-store blob) as read_mesh reads a file of
+``format`` ("obj", "ply", "off", "stl", "gltf", "glb"). ``name`` stands for the path in messages. A
+.gltf whose buffers are separate files raises UnsupportedError.)doc");
+
+    py::class_<PyEncodeResult>(m, "EncodeResult", "What encode() returns for an accepted mesh.")
+        .def_readonly("tokens", &PyEncodeResult::tokens, "The sequence <bos> M0 <sep> vsplits <eos>: 1-D uint16.")
+        .def_readonly("grid_vertices", &PyEncodeResult::grid_vertices,
+                      "The quantized, cleaned mesh M's positions on the grid: (N, 3) uint16.")
+        .def_readonly("faces", &PyEncodeResult::faces, "M's oriented faces: (M, 3) int64.")
+        .def_readonly("stats", &PyEncodeResult::stats,
+                      "Sequence statistics: faces, base_faces, vsplits, boundary_vsplits, dropped_vsplits, tokens, "
+                      "meshxl_ratio, without_halfedge_tokens.")
+        .def_readonly("report", &PyEncodeResult::report, "What cleaning did (the CleanReport fields).")
+        .def_readonly("read_report", &PyEncodeResult::read_report, "What reading noticed (format, triangulated polygons, ...).")
+        .def_readonly("times", &PyEncodeResult::times, "Seconds per stage: read, prepare, simplify, serialize.")
+        .def_readonly("bins", &PyEncodeResult::bins)
+        .def_readonly("engine", &PyEncodeResult::engine)
+        .def_property_readonly(
+            "progressive", [](const PyEncodeResult& r) { return ProgressiveMesh(*r.progressive); },
+            "The progressive mesh (M0 and every vsplit), for levels or augmentation without simplifying again.")
+        .def("__repr__", [](const PyEncodeResult& r) {
+            return "<pmtok.EncodeResult " + std::to_string(r.tokens.size()) + " tokens, " +
+                   std::to_string(r.faces.shape(0)) + " faces, bins " + std::to_string(r.bins) + ">";
+        });
+
+    const char* encode_doc = R"doc(
+Encodes a triangle mesh as a progressive-mesh token sequence.
+
+``vertices`` is (N, 3) float, ``faces`` (M, 3) integer indices. The mesh is normalized to [-1, 1],
+optionally augmented, quantized to ``bins`` cells per axis, cleaned (merged, degenerate and repeated
+faces dropped) and checked to be an oriented manifold, then collapsed by ``engine`` ("fast" or
+"cgal") to M0 and serialized. ``max_tokens`` keeps M0 and the longest prefix of whole vsplits that
+fits. ``repair`` removes the fewest faces (at most ``repair_max`` of them) that make a non-manifold
+mesh usable. The GIL is released while encoding.
+
+Returns an EncodeResult. Raises MeshRejected (with ``reason`` and ``detail``) for a mesh that cannot
+be used, ValueError/TypeError for arrays of the wrong shape or dtype, InvalidArgumentError for bad
+options or face indices out of range.)doc";
+
+    m.def(
+        "encode",
+        [](const py::handle& vertices, const py::handle& faces, uint32_t bins, const std::string& engine,
+           const py::object& max_tokens, bool repair, double repair_max, const py::object& augmentation) {
+            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
+            Mesh mesh{to_positions(vertices), to_triangles(faces)};
+            EncodeResult r;
+            {
+                py::gil_scoped_release release;
+                r = encode_mesh(mesh, o);
+            }
+            return finish(std::move(r), o, "<mesh>");
+        },
+        py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
+        py::arg("max_tokens") = py::none(), py::arg("repair") = false, py::arg("repair_max") = 0.05,
+        py::arg("augmentation") = py::none(), encode_doc);
+
+    m.def(
+        "encode_file",
+        [](const std::string& path, uint32_t bins, const std::string& engine, const py::object& max_tokens, bool repair,
+           double repair_max, const py::object& augmentation) {
+            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
+            EncodeResult r;
+            {
+                py::gil_scoped_release release;
+                r = encode_file(path, o);
+            }
+            return finish(std::move(r), o, path);
+        },
+        py::arg("path"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
+        py::arg("max_tokens") = py::none(), py::arg("repair") = false, py::arg("repair_max") = 0.05,
+        py::arg("augmentation") = py::none(),
+        "Reads a mesh file (see read_mesh) and encodes it as encode() does; the same tokens as `pmtok encode`.");
+
+    m.def(
+        "encode_bytes",
+        [](const py::bytes& data, const std::string& format, uint32_t bins, const std::string& engine,
+           const py::object& max_tokens, bool repair, double repair_max, const py::object& augmentation,
+           const std::string& name) {
+            const MeshFormat f = format_argument(format);
+            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
+            const std::string bytes = bytes_of(data);
+            EncodeResult r;
+            {
+                py::gil_scoped_release release;
+                r = encode_mesh(read_mesh_from_memory(bytes, f, name), o);
+            }
+            return finish(std::move(r), o, name);
+        },
+        py::arg("data"), py::arg("format"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
+        py::arg("max_tokens") = py::none(), py::arg("repair") = false, py::arg("repair_max") = 0.05,
+        py::arg("augmentation") = py::none(), py::arg("name") = "<memory>",
+        "Reads a mesh from bytes (see read_mesh_bytes) and encodes it as encode() does.");
+
+    py::class_<ProgressiveMesh>(m, "ProgressiveMesh", R"doc(
+A base mesh M0 and the vertex splits that refine it back to the full mesh M, level by level.
+
+Get one from EncodeResult.progressive or ProgressiveMesh.from_tokens(). ``augmented()`` and
+``transformed()`` move every position and keep the split order, so a stored progressive mesh gives a
+new valid sequence in O(n), without simplifying again (this is how the VertexRegen authors augment
+during training; ``augmentation=`` of encode() instead transforms before simplifying).)doc")
+        .def_static(
+            "from_tokens",
+            [](const py::handle& tokens, uint32_t bins) {
+                const std::vector<Token> t = to_tokens(tokens);
+                py::gil_scoped_release release;
+                return decode(t, Vocabulary::reference(bins));
+            },
+            py::arg("tokens"), py::arg("bins") = 128,
+            "Decodes a whole sequence (ending with <eos>); raises InvalidSequenceError with the position and reason.")
+        .def_property_readonly("bins", [](const ProgressiveMesh& pm) { return pm.base.bins; })
+        .def_property_readonly("num_splits", [](const ProgressiveMesh& pm) { return pm.splits.size(); })
+        .def_property_readonly(
+            "base", [](const ProgressiveMesh& pm) { return mesh_tuple(pm.base); }, "M0 as (grid_vertices, faces).")
+        .def(
+            "split_arrays",
+            [](const ProgressiveMesh& pm) {
+                const size_t n = pm.splits.size();
+                std::vector<GridPoint> s(n), l(n), r(n), t(n);
+                py::array_t<bool> has_l(py::ssize_t(n)), has_r(py::ssize_t(n));
+                for (size_t i = 0; i < n; ++i) {
+                    const VSplit& v = pm.splits[i];
+                    s[i] = v.s, l[i] = v.l, r[i] = v.r, t[i] = v.t;
+                    has_l.mutable_data()[i] = v.has_l;
+                    has_r.mutable_data()[i] = v.has_r;
+                }
+                py::dict d;
+                d["s"] = from_grid_points(s);
+                d["l"] = from_grid_points(l);
+                d["r"] = from_grid_points(r);
+                d["t"] = from_grid_points(t);
+                d["has_l"] = has_l;
+                d["has_r"] = has_r;
+                return d;
+            },
+            "The vsplits as arrays: s, l, r, t (n, 3) uint16 and has_l, has_r (n,) bool (l or r is <nil> when false).")
+        .def(
+            "tokens",
+            [](const ProgressiveMesh& pm, const py::object& max_tokens) {
+                const size_t limit = max_tokens.is_none() ? 0 : max_tokens.cast<size_t>();
+                std::vector<Token> t;
+                {
+                    py::gil_scoped_release release;
+                    t = serialize(pm, Vocabulary::reference(pm.base.bins), limit);
+                }
+                return from_tokens(t);
+            },
+            py::arg("max_tokens") = py::none(),
+            "Serializes (M0 in canonical order); with max_tokens, M0 and the longest prefix of whole vsplits that fits.")
+        .def(
+            "stats",
+            [](const ProgressiveMesh& pm, const py::object& max_tokens) {
+                return to_dict(fields(sequence_stats(pm, max_tokens.is_none() ? 0 : max_tokens.cast<size_t>())));
+            },
+            py::arg("max_tokens") = py::none(), "The statistics tokens() would have, without building the sequence.")
+        .def(
+            "level",
+            [](const ProgressiveMesh& pm, const py::object& k) {
+                const size_t level = k.is_none() ? size_t(-1) : k.cast<size_t>();
+                QuantizedMesh q;
+                {
+                    py::gil_scoped_release release;
+                    q = reconstruct(pm, level);
+                }
+                return mesh_tuple(q);
+            },
+            py::arg("k") = py::none(), "The mesh after k vsplits (default: all) as (grid_vertices, faces).")
+        .def(
+            "level_face_counts",
+            [](const ProgressiveMesh& pm) {
+                const std::vector<size_t> f = level_face_counts(pm);
+                py::array_t<int64_t> a(py::ssize_t(f.size()));
+                std::copy(f.begin(), f.end(), a.mutable_data());
+                return a;
+            },
+            "Face count of every level M0 .. M.")
+        .def(
+            "transformed",
+            [](const ProgressiveMesh& pm, int quarter_turns, const py::object& scale, const py::object& shift) {
+                const GridTransform t = grid_transform(quarter_turns, scale, shift);
+                py::gil_scoped_release release;
+                return transform_positions(pm, t);
+            },
+            py::arg("quarter_turns") = 0, py::arg("scale") = 1.0, py::arg("shift") = 0.0,
+            R"doc(The same splits over moved positions: per axis, after ``quarter_turns`` about y,
+q' = floor((q + 0.5 - bins/2) * scale + bins/2 + shift). ``scale`` and ``shift`` (in cells) are a
+number or 3 numbers. Raises InvalidArgumentError when a position would leave the grid or two would
+share a cell.)doc")
+        .def(
+            "random_transform",
+            [](const ProgressiveMesh& pm, uint64_t seed, uint64_t key, uint32_t variant, double max_scale) {
+                return transform_dict(random_grid_transform(pm, seed, key, variant, max_scale));
+            },
+            py::arg("seed"), py::arg("key"), py::arg("variant"), py::arg("max_scale") = 1.25,
+            "The transform augmented() applies, as a dict (quarter_turns, scale, shift).")
+        .def(
+            "augmented",
+            [](const ProgressiveMesh& pm, uint64_t seed, uint64_t key, uint32_t variant, double max_scale) {
+                py::gil_scoped_release release;
+                return transform_positions(pm, random_grid_transform(pm, seed, key, variant, max_scale));
+            },
+            py::arg("seed"), py::arg("key"), py::arg("variant"), py::arg("max_scale") = 1.25,
+            R"doc(Augmentation without simplifying again: a random quarter turn about y, a per-axis scale in
+[1, max_scale] reduced where the mesh would not fit, and a shift that keeps it inside the grid, drawn
+from (seed, key, variant) alone (variant 0 is the identity). Scales of at least 1 never merge cells.)doc")
+        .def("__eq__", [](const ProgressiveMesh& a, const ProgressiveMesh& b) {
+            return a.base.bins == b.base.bins && a.splits == b.splits && same_mesh(a.base, b.base);
+        })
+        .def("__repr__", [](const ProgressiveMesh& pm) {
+            return "<pmtok.ProgressiveMesh M0 " + std::to_string(pm.base.faces.size()) + " faces, " +
+                   std::to_string(pm.splits.size()) + " vsplits, bins " + std::to_string(pm.base.bins) + ">";
+        });
+}
+
+}  // namespace pmtok::python
