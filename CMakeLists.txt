@@ -12,6 +12,7 @@ endif()
 option(PMTOK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMTOK_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(PMTOK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PMTOK_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)
 
 if(PMTOK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -63,6 +64,18 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pmtokConfigVersion.
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pmtok)
+
+# ---- the Python module -------------------------------------------------------------------------
+if(PMTOK_BUILD_PYTHON)
+  # Debian's interpreter, where python3-numpy and python3-torch install: another python3 may come
+  # first on PATH. -DPython_EXECUTABLE=... chooses another on purpose.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+  add_subdirectory(python)
+endif()
 
 # ---- tests -------------------------------------------------------------------------------------
 if(PMTOK_BUILD_TESTS)

@@ -500,3 +500,19 @@ TEST(Mask, ExactUntilTheGridIsFull) {
     }
     EXPECT_GT(filled, 0u);  // some walks reached a full grid, where only <eos> is allowed
 }
+
+// Cropping a whole sequence gives what serializing with that budget gives, for every budget.
+TEST(Truncate, EqualsSerializingWithTheBudget) {
+    for (const Mesh& m : {gen::icosphere(2), gen::grid(6), gen::torus(8, 5)}) {
+        const ProgressiveMesh pm = encode_generated(m, 64);
+        const Vocabulary vocab = Vocabulary::reference(64);
+        const std::vector<Token> whole = serialize(pm, vocab);
+        const size_t base = 9 * pm.base.faces.size() + 3;
+        EXPECT_EQ(truncate_tokens(whole, vocab, whole.size() + 5), whole);
+        for (size_t budget = base; budget <= whole.size(); budget += 7)
+            ASSERT_EQ(truncate_tokens(whole, vocab, budget), serialize(pm, vocab, budget)) << budget;
+        pmtok::testing::expect_error([&] { truncate_tokens(whole, vocab, base - 1); }, ErrorKind::too_long, "M0 needs");
+        std::vector<Token> cut(whole.begin(), whole.end() - 3);
+        pmtok::testing::expect_error([&] { truncate_tokens(cut, vocab, whole.size()); }, ErrorKind::invalid_sequence, "");
+    }
+}

@@ -99,6 +99,38 @@ private:
     std::unique_ptr<State> state_;
 };
 
+// B decoders stepped together, for batched sampling: one call feeds a token to every row, and one
+// writes every row's mask as bytes, ready to be laid over a batch of logits.
+class BatchDecoder {
+public:
+    enum class Step : uint8_t {
+        accepted = 0,  // the token was fed
+        finished = 1,  // the token was <eos>: the row is done
+        refused = 2,   // the row refused the token and is unchanged (error() says why)
+        done = 3,      // the row was done already; its token was ignored
+    };
+    // Throws pmtok::Error(invalid_argument) for an invalid vocabulary.
+    BatchDecoder(size_t batch_size, const Vocabulary& vocab = Vocabulary{}, DecoderOptions options = {});
+
+    size_t size() const { return rows_.size(); }
+    const Vocabulary& vocabulary() const { return rows_.empty() ? vocab_ : rows_[0].vocabulary(); }
+    // Feeds tokens[i] to row i and reports status[i]; ids outside [0, 65535] are refused.
+    void step(const int64_t* tokens, Step* status);
+    // Row i's mask into masks[i * stride .. i * stride + vocabulary().size()): 1 where the row accepts
+    // the token, 0 elsewhere; a row that is done allows only <pad>, so a batch can go on padding it.
+    void allowed(uint8_t* masks, size_t stride) const;
+    Decoder& row(size_t i) { return rows_.at(i); }
+    const Decoder& row(size_t i) const { return rows_.at(i); }
+    DecodeError error(size_t i) const { return errors_.at(i); }  // why row i refused its last token
+    void reset();
+
+private:
+    Vocabulary vocab_;
+    std::vector<Decoder> rows_;
+    std::vector<DecodeError> errors_;
+    mutable std::vector<uint64_t> words_;
+};
+
 // Decodes a whole sequence (which must end with <eos>). Throws pmtok::Error(invalid_sequence) with
 // the token position and reason. All three functions throw invalid_argument for an invalid vocabulary.
 ProgressiveMesh decode(const std::vector<Token>& tokens, const Vocabulary& vocab = Vocabulary{},

@@ -75,6 +75,12 @@ QuantizedMesh canonical_base(const QuantizedMesh& base);
 std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens = 0,
                              SequenceStats* stats = nullptr);
 
+// The longest prefix of a whole sequence that ends at a vsplit boundary and fits max_tokens with
+// <eos> appended: again a sequence (a coarser level), for cropping training data. Reads only the
+// token layout (decode() checks the meshes). Throws Error(too_long) when M0 alone does not fit, and
+// Error(invalid_sequence) when the tokens are not <bos> M0 <sep> vsplits <eos>.
+std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens);
+
 // The statistics serialize() would report, without building the sequence.
 SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens = 0);
 

@@ -132,7 +132,7 @@ py::array_t<int64_t> from_triangles(const std::vector<Triangle>& faces) {
 }
 
 py::array_t<uint16_t> from_tokens(const std::vector<Token>& tokens) {
-    py::array_t<uint16_t> a(py::ssize_t(tokens.size()));
+    py::array_t<uint16_t> a(static_cast<py::ssize_t>(tokens.size()));
     std::copy(tokens.begin(), tokens.end(), a.mutable_data());
     return a;
 }

@@ -6,6 +6,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
+#include "pmtok/decoder.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
 #include "pmtok/pipeline.hpp"
@@ -283,7 +284,7 @@ during training; ``augmentation=`` of encode() instead transforms before simplif
             [](const ProgressiveMesh& pm) {
                 const size_t n = pm.splits.size();
                 std::vector<GridPoint> s(n), l(n), r(n), t(n);
-                py::array_t<bool> has_l(py::ssize_t(n)), has_r(py::ssize_t(n));
+                py::array_t<bool> has_l(static_cast<py::ssize_t>(n)), has_r(static_cast<py::ssize_t>(n));
                 for (size_t i = 0; i < n; ++i) {
                     const VSplit& v = pm.splits[i];
                     s[i] = v.s, l[i] = v.l, r[i] = v.r, t[i] = v.t;
@@ -335,7 +336,7 @@ during training; ``augmentation=`` of encode() instead transforms before simplif
             "level_face_counts",
             [](const ProgressiveMesh& pm) {
                 const std::vector<size_t> f = level_face_counts(pm);
-                py::array_t<int64_t> a(py::ssize_t(f.size()));
+                py::array_t<int64_t> a(static_cast<py::ssize_t>(f.size()));
                 std::copy(f.begin(), f.end(), a.mutable_data());
                 return a;
             },

@@ -120,4 +120,36 @@ std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab,
     return out;
 }
 
+std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens) {
+    auto bad = [](const std::string& what) { throw Error(ErrorKind::invalid_sequence, what); };
+    const size_t n = tokens.size();
+    if (n == 0 || tokens[0] != vocab.bos) bad("the sequence does not start with <bos>");
+    size_t i = 1;
+    while (i < n && vocab.is_coord(tokens[i])) ++i;
+    if (i == n || tokens[i] != vocab.sep || (i - 1) % 9 != 0 || i == 1)
+        bad("token " + std::to_string(i) + ": expected M0 (9 coordinates per face) and <sep>");
+    size_t boundary = ++i;  // just after <sep>
+    if (boundary + 1 > max_tokens)
+        throw Error(ErrorKind::too_long, "M0 needs " + std::to_string(boundary + 1) + " tokens with <eos>, more than " +
+                                             std::to_string(max_tokens));
+    auto point = [&] {
+        for (int k = 0; k < 3; ++k, ++i)
+            if (i >= n || !vocab.is_coord(tokens[i])) bad("token " + std::to_string(i) + ": expected a coordinate");
+    };
+    auto neighbour = [&] {
+        if (i < n && tokens[i] == vocab.nil) ++i;
+        else point();
+    };
+    while (i < n && tokens[i] != vocab.eos) {
+        point(), neighbour(), neighbour(), point();
+        if (i + 1 > max_tokens) break;  // this vsplit and <eos> do not fit
+        boundary = i;
+    }
+    if (i < n && tokens[i] == vocab.eos && i + 1 != n) bad("tokens after <eos>");
+    if (i >= n) bad("the sequence has no <eos>");
+    std::vector<Token> out(tokens.begin(), tokens.begin() + long(boundary));
+    out.push_back(vocab.eos);
+    return out;
+}
+
 }  // namespace pmtok

@@ -1,0 +1,12 @@
+// The parts of the pmtok extension module, each binding one area of the public C++ API.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace pmtok::python {
+
+void bind_encode(pybind11::module_& m);   // reading, encoding, progressive meshes
+void bind_decode(pybind11::module_& m);   // decoding, Decoder, BatchDecoder
+void bind_dataset(pybind11::module_& m);  // many inputs, token files, training shards
+
+}  // namespace pmtok::python
