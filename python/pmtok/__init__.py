@@ -42,6 +42,7 @@ from ._pmtok import (
     truncate_tokens,
     verify,
     vocabulary,
+    write_mesh,
     write_token_file,
 )
 from .errors import (
@@ -77,7 +78,7 @@ __all__ = [
     "Augmentation", "BatchDecoder", "Decoder", "EncodeResult", "ProgressiveMesh", "__version__",
     "build_dataset", "content_hash", "decode", "dequantize", "encode", "encode_bytes", "encode_file",
     "expand_inputs", "levels", "random_augmentation", "read_mesh", "read_mesh_bytes", "read_token_file",
-    "truncate_tokens", "verify", "vocabulary", "write_token_file", "errors", "PmtokError", "ReadError",
+    "truncate_tokens", "verify", "vocabulary", "write_mesh", "write_token_file", "errors", "PmtokError", "ReadError",
     "ParseError", "UnsupportedError", "InvalidArgumentError", "InvalidSequenceError", "MeshRejected",
     "PAD", "BOS", "EOS", "SEP", "NIL", "COORD_OFFSET",
 ]

@@ -170,6 +170,17 @@ ParseError or UnsupportedError (ValueErrors) when its content is malformed or un
 ``format`` ("obj", "ply", "off", "stl", "gltf", "glb"). ``name`` stands for the path in messages. A
 .gltf whose buffers are separate files raises UnsupportedError.)doc");
 
+    m.def(
+        "write_mesh",
+        [](const std::string& path, const py::handle& vertices, const py::handle& faces) {
+            const Mesh mesh{to_positions(vertices), to_triangles(faces)};
+            py::gil_scoped_release release;
+            write_mesh(path, mesh);
+        },
+        py::arg("path"), py::arg("vertices"), py::arg("faces"), R"doc(Writes a mesh; the format follows the extension
+(.obj .ply .off .stl .glb). The file appears only when complete. Pass dequantize(grid_vertices) for
+coordinates in [-1, 1], or the grid coordinates themselves.)doc");
+
     py::class_<PyEncodeResult>(m, "EncodeResult", "What encode() returns for an accepted mesh.")
         .def_readonly("tokens", &PyEncodeResult::tokens, "The sequence <bos> M0 <sep> vsplits <eos>: 1-D uint16.")
         .def_readonly("grid_vertices", &PyEncodeResult::grid_vertices,

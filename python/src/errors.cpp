@@ -9,8 +9,13 @@ namespace py = pybind11;
 
 py::object error_class(const char* name) { return py::module_::import("pmtok.errors").attr(name); }
 
+// Messages quote file content, which need not be UTF-8: undecodable bytes become U+FFFD.
+py::str text(const std::string& s) {
+    return py::reinterpret_steal<py::str>(PyUnicode_DecodeUTF8(s.data(), py::ssize_t(s.size()), "replace"));
+}
+
 void raise_rejected(const std::string& message, const std::string& reason, const std::string& detail) {
-    py::object e = error_class("MeshRejected")(message, reason, detail);
+    py::object e = error_class("MeshRejected")(text(message), text(reason), text(detail));
     PyErr_SetObject(error_class("MeshRejected").ptr(), e.ptr());
 }
 
@@ -36,7 +41,7 @@ void register_errors(py::module_&) {
             raise_rejected(r.what(), r.reason, r.detail);
         } catch (const Error& e) {
             if (e.kind() == ErrorKind::too_long) raise_rejected(e.what(), "too_long", e.what());
-            else PyErr_SetString(error_class(class_for(e.kind())).ptr(), e.what());
+            else PyErr_SetObject(error_class(class_for(e.kind())).ptr(), text(e.what()).ptr());
         }
     });
 }

@@ -1,0 +1,257 @@
+"""PyTorch helpers: guided sampling with the exact mask, and datasets of token sequences.
+
+Needs PyTorch (Debian: python3-torch); ``import pmtok`` works without it. Nothing here imports
+transformers: :class:`GuidedLogitsProcessor` and :func:`prefix_allowed_tokens_fn` are shaped as
+Hugging Face ``generate()`` expects them, duck-typed.
+"""
+
+import bisect
+import glob
+import json
+import os
+
+import numpy as np
+import torch
+
+from . import _pmtok
+from .errors import MeshRejected, PmtokError
+
+__all__ = [
+    "GuidedLogitsProcessor", "prefix_allowed_tokens_fn", "sample", "ShardDataset", "MeshDataset", "collate",
+]
+
+
+def _vocab_size(bins):
+    return _pmtok.vocabulary(bins)["size"]
+
+
+class GuidedLogitsProcessor:
+    """Sets the logits of every token the decoder would refuse to ``-inf``.
+
+    ``processor(input_ids, scores) -> scores``, as a Hugging Face LogitsProcessor: ``input_ids`` is the
+    (B, L) batch generated so far (starting with <bos>), ``scores`` the (B, V) next-token logits; V may
+    exceed pmtok's vocabulary (the extra ids are masked). Tokens not yet seen are fed to one decoder
+    per row (a BatchDecoder); a row that has ended allows only <pad>. With ``max_len``, the mask offers
+    only what can still be finished within ``max_len`` tokens in all, so no sequence stops inside a
+    face or a vsplit (see Decoder's ``max_tokens``).
+
+    A token the decoder refuses (a sampler that ignored the mask) raises ValueError naming the row.
+    """
+
+    def __init__(self, bins=128, batch_size=1, max_len=None):
+        self.bins = bins
+        self.batch_size = batch_size
+        self.max_len = max_len
+        self.vocab_size = _vocab_size(bins)
+        self._batch = _pmtok.BatchDecoder(batch_size, bins, max_tokens=max_len)
+        self._mask = np.zeros((batch_size, self.vocab_size), dtype=bool)
+        self._fed = 0
+
+    def reset(self):
+        self._batch.reset()
+        self._fed = 0
+
+    @property
+    def decoders(self):
+        return self._batch
+
+    def _feed(self, input_ids):
+        ids = input_ids.detach().to("cpu").numpy()
+        if ids.shape[0] != self.batch_size:
+            raise ValueError(f"input_ids: expected {self.batch_size} rows, got {ids.shape[0]}")
+        if ids.shape[1] < self._fed:
+            self.reset()  # a new generation with the same processor
+        for column in range(self._fed, ids.shape[1]):
+            status = self._batch.step(ids[:, column])
+            refused = np.nonzero(status == 2)[0]
+            if refused.size:
+                row = int(refused[0])
+                raise ValueError(f"row {row}: token {int(ids[row, column])} at position {column} was refused "
+                                 f"({self._batch.error(row)})")
+        self._fed = ids.shape[1]
+
+    def __call__(self, input_ids, scores):
+        self._feed(input_ids)
+        self._batch.allowed(self._mask)
+        allowed = torch.from_numpy(self._mask).to(scores.device)
+        out = scores.clone()
+        width = min(out.shape[1], self.vocab_size)
+        out[:, :width] = out[:, :width].masked_fill(~allowed[:, :width], float("-inf"))
+        if out.shape[1] > self.vocab_size:
+            out[:, self.vocab_size:] = float("-inf")
+        return out
+
+
+def prefix_allowed_tokens_fn(bins=128, max_len=None):
+    """A ``prefix_allowed_tokens_fn(batch_id, input_ids) -> list[int]`` for Hugging Face ``generate()``.
+
+    The VertexRegen authors sample through this hook; their own function offers every position for
+    ``t`` and any coordinate in M0, so it is not exact. This one is: it keeps a Decoder per batch id,
+    feeds the tokens it has not seen (a prefix that does not extend the previous one, as in beam
+    search, is replayed from the start) and returns exactly the ids the decoder accepts.
+    """
+    decoders = {}
+
+    def allowed(batch_id, input_ids):
+        ids = [int(t) for t in (input_ids.tolist() if hasattr(input_ids, "tolist") else input_ids)]
+        entry = decoders.get(batch_id)
+        if entry is None or ids[: len(entry[1])] != entry[1]:
+            entry = (_pmtok.Decoder(bins, max_tokens=max_len), [])
+            decoders[batch_id] = entry
+        decoder, fed = entry
+        for t in ids[len(fed):]:
+            if not decoder.feed(t):
+                return [_pmtok.vocabulary(bins)["pad"]]  # nothing valid follows a refused prefix
+            fed.append(t)
+        ids_allowed = np.flatnonzero(decoder.allowed()).tolist()
+        return ids_allowed if ids_allowed else [_pmtok.vocabulary(bins)["pad"]]
+
+    return allowed
+
+
+@torch.no_grad()
+def sample(model, batch_size, max_len, *, bins=128, temperature=1.0, top_k=None, guided=True, generator=None,
+           device=None):
+    """Samples ``batch_size`` sequences from ``model(input_ids) -> logits`` ((B, L) -> (B, L, V)).
+
+    Starts every row with <bos> and draws one token per step from the last position's logits, divided
+    by ``temperature`` and limited to the ``top_k`` best, for at most ``max_len`` tokens. With
+    ``guided`` (the default) a GuidedLogitsProcessor masks every invalid token, so every row ends with
+    <eos> within ``max_len`` and decodes. Returns a list of 1-D int64 numpy arrays, each cut after its
+    <eos> (or at max_len when unguided).
+    """
+    voc = _pmtok.vocabulary(bins)
+    device = device or next(iter(model.parameters())).device
+    ids = torch.full((batch_size, 1), voc["bos"], dtype=torch.long, device=device)
+    processor = GuidedLogitsProcessor(bins, batch_size, max_len) if guided else None
+    finished = torch.zeros(batch_size, dtype=torch.bool, device=device)
+    while ids.shape[1] < max_len and not bool(finished.all()):
+        logits = model(ids)[:, -1, :].float()
+        if processor is not None:
+            logits = processor(ids, logits)
+        logits = logits / max(temperature, 1e-6)
+        if top_k is not None and top_k < logits.shape[1]:
+            kth = torch.topk(logits, top_k, dim=1).values[:, -1:]
+            logits = logits.masked_fill(logits < kth, float("-inf"))
+        probs = torch.softmax(logits, dim=1)
+        token = torch.multinomial(probs, 1, generator=generator).squeeze(1)
+        token = torch.where(finished, torch.full_like(token, voc["pad"]), token)
+        ids = torch.cat([ids, token[:, None]], dim=1)
+        finished |= token == voc["eos"]
+    out = []
+    for row in ids.cpu().numpy():
+        end = np.flatnonzero(row == voc["eos"])
+        out.append(row[: end[0] + 1] if end.size else row)
+    return out
+
+
+def collate(batch, pad_id=0):
+    """Pads a list of 1-D token arrays into {"input_ids": (B, L) long, "attention_mask": (B, L) long}.
+
+    Items that are None or have no tokens (meshes a MeshDataset skipped or reported) are left out.
+    """
+    rows = [np.asarray(b["tokens"] if isinstance(b, dict) else b) for b in batch
+            if b is not None and (not isinstance(b, dict) or "tokens" in b)]
+    width = max((len(r) for r in rows), default=0)
+    ids = torch.full((len(rows), width), pad_id, dtype=torch.long)
+    mask = torch.zeros((len(rows), width), dtype=torch.long)
+    for i, r in enumerate(rows):
+        ids[i, : len(r)] = torch.from_numpy(r.astype(np.int64))
+        mask[i, : len(r)] = 1
+    return {"input_ids": ids, "attention_mask": mask}
+
+
+class ShardDataset(torch.utils.data.Dataset):
+    """The sequences of a ``pmtok dataset`` (or ``pmtok.build_dataset``) output directory.
+
+    Map-style over every sequence of every shard, in shard order. Shards are memory-mapped
+    (``tokens-NNNNN.npy`` with ``offsets-NNNNN.npy``); an item is a uint16 view into the map, not a
+    copy. With ``max_len``, a longer sequence is cropped at a vsplit boundary with <eos> appended, so
+    the crop is still a valid sequence (a coarser level). With ``augment`` (a max scale >= 1), every
+    item is moved by ProgressiveMesh.augmented(seed, index, epoch + 1, augment) without simplifying
+    again; call ``set_epoch`` each epoch for new draws. Use :func:`collate` as the DataLoader's
+    ``collate_fn``.
+    """
+
+    def __init__(self, root, *, max_len=None, augment=None, seed=0):
+        self.root = root
+        vocab_path = os.path.join(root, "vocab.json")
+        if not os.path.exists(vocab_path):
+            raise FileNotFoundError(f"{root}: no vocab.json (not a pmtok dataset directory, or not finished)")
+        with open(vocab_path) as f:
+            self.bins = json.load(f)["bins"]
+        token_files = sorted(glob.glob(os.path.join(root, "tokens-*.npy")))
+        self._tokens, self._offsets, self._starts = [], [], [0]
+        for path in token_files:
+            offsets = np.load(path.replace("tokens-", "offsets-"), mmap_mode="r")
+            self._tokens.append(np.load(path, mmap_mode="r"))
+            self._offsets.append(offsets)
+            self._starts.append(self._starts[-1] + len(offsets) - 1)
+        self.max_len = max_len
+        self.augment = augment
+        self.seed = seed
+        self.epoch = 0
+
+    def set_epoch(self, epoch):
+        self.epoch = epoch
+
+    def __len__(self):
+        return self._starts[-1]
+
+    def __getitem__(self, index):
+        if index < 0:
+            index += len(self)
+        if not 0 <= index < len(self):
+            raise IndexError(f"index {index} out of range for {len(self)} sequences")
+        shard = bisect.bisect_right(self._starts, index) - 1
+        i = index - self._starts[shard]
+        offsets = self._offsets[shard]
+        tokens = self._tokens[shard][int(offsets[i]): int(offsets[i + 1])]
+        if self.augment is not None:
+            pm = _pmtok.ProgressiveMesh.from_tokens(tokens, self.bins)
+            tokens = pm.augmented(self.seed, index, self.epoch + 1, self.augment).tokens()
+        if self.max_len is not None and len(tokens) > self.max_len:
+            tokens = _pmtok.truncate_tokens(tokens, self.max_len, self.bins)
+        return tokens
+
+
+class MeshDataset(torch.utils.data.Dataset):
+    """Tokenizes mesh files on the fly, in DataLoader workers.
+
+    Item ``i`` encodes ``paths[i]`` (pmtok.encode_file with ``bins``, ``engine``, ``max_tokens`` and
+    ``repair``). With ``augment``, the mesh is first transformed by
+    random_augmentation(seed, i, epoch + 1) (a quarter turn, a scale in [0.9, 1.1] and a shift), so the
+    tokens are a function of (seed, epoch, index) only, whatever the worker count; call ``set_epoch``
+    each epoch. A rejected or unreadable mesh gives None when ``on_error="skip"`` (collate drops it),
+    a dict {"path", "reason", "detail"} with ``"report"``, or raises with ``"raise"``. Items are dicts
+    {"tokens", "path"}. Safe with ``num_workers > 0`` (fork): workers share nothing.
+    """
+
+    def __init__(self, paths, *, bins=128, engine="fast", max_tokens=None, repair=False, augment=False, seed=0,
+                 on_error="skip"):
+        if on_error not in ("skip", "report", "raise"):
+            raise ValueError("on_error: expected 'skip', 'report' or 'raise'")
+        self.paths = list(paths)
+        self.bins, self.engine, self.max_tokens, self.repair = bins, engine, max_tokens, repair
+        self.augment, self.seed, self.on_error = augment, seed, on_error
+        self.epoch = 0
+
+    def set_epoch(self, epoch):
+        self.epoch = epoch
+
+    def __len__(self):
+        return len(self.paths)
+
+    def __getitem__(self, index):
+        path = self.paths[index]
+        augmentation = _pmtok.random_augmentation(self.seed, index, self.epoch + 1) if self.augment else None
+        try:
+            r = _pmtok.encode_file(path, bins=self.bins, engine=self.engine, max_tokens=self.max_tokens,
+                                   repair=self.repair, augmentation=augmentation)
+        except (MeshRejected, PmtokError) as e:
+            if self.on_error == "raise":
+                raise
+            if self.on_error == "skip":
+                return None
+            return {"path": path, "reason": getattr(e, "reason", e.kind), "detail": str(e)}
+        return {"tokens": r.tokens, "path": path}
