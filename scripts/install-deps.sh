@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs everything pmtok needs to build and test, from Debian 12 packages. Run as root (or with sudo).
+# The Python module uses Debian's /usr/bin/python3, where python3-numpy and python3-torch install.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config python3
   libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
   libopenmesh-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libmeshoptimizer-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-pip python3-venv python3-setuptools
+  python3-wheel python3-torch python3-dask python3-distributed
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,66 @@
+"""The package itself: stubs that match the module, docstrings, and an offline wheel that installs."""
+
+import ast
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import pmtok
+import pmtok._pmtok as core
+from conftest import SOURCE
+
+STUB = SOURCE / "python" / "pmtok" / "_pmtok.pyi"
+
+
+def test_the_stub_names_exactly_the_public_names_of_the_module():
+    tree = ast.parse(STUB.read_text())
+    stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    stubbed |= {t.id for n in tree.body if isinstance(n, ast.AnnAssign) for t in [n.target]}
+    public = {n for n in dir(core) if not n.startswith("_")} | {"__version__"}
+    assert public - stubbed == set(), "in the module, not in the stub"
+    assert stubbed - public - {"ArrayLike", "Mesh", "GridMesh", "Tokens", "Number3"} == set(), "stubbed, not in the module"
+
+
+def test_every_public_call_explains_itself():
+    for name in pmtok.__all__:
+        obj = getattr(pmtok, name)
+        if callable(obj) and not name.endswith("Error") and name != "MeshRejected":
+            assert obj.__doc__ and len(obj.__doc__) > 40, name
+    assert "max_tokens" in pmtok.encode.__doc__ and "MeshRejected" in pmtok.encode.__doc__
+
+
+def test_import_pmtok_does_not_import_torch():
+    code = "import sys, pmtok; print('torch' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ})
+    assert out.stdout.strip() == "False"
+
+
+def test_an_offline_wheel_installs_into_a_venv_and_imports(tmp_path):
+    build = os.environ.get("PMTOK_BUILD_DIR")
+    if not build:
+        pytest.skip("PMTOK_BUILD_DIR (the CMake build to reuse) is not set")
+    src = tmp_path / "python"
+    shutil.copytree(SOURCE / "python", src, ignore=shutil.ignore_patterns("tests", "build", "*.egg-info", "__pycache__"))
+    env = {**os.environ, "PMTOK_BUILD_DIR": build, "PMTOK_SOURCE_DIR": str(SOURCE)}
+    env.pop("PYTHONPATH", None)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-build-isolation", "--no-deps", "-w", str(tmp_path / "dist"),
+                    str(src)], check=True, env=env, capture_output=True)
+    wheels = list((tmp_path / "dist").glob("pmtok-*.whl"))
+    assert len(wheels) == 1 and pmtok.__version__ in wheels[0].name
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(tmp_path / "venv")], check=True)
+    python = str(tmp_path / "venv" / "bin" / "python")
+    subprocess.run([python, "-m", "pip", "install", "--no-deps", "--no-index", str(wheels[0])], check=True,
+                   env=env, capture_output=True)
+    code = ("import pmtok, numpy; print(pmtok.__version__); print(pmtok.__file__); "
+            "r = pmtok.encode(numpy.array([[0,0,0],[1,0,0],[0,1,0],[0,0,1.]]), numpy.array([[0,2,1],[0,1,3],[1,2,3],[0,3,2]])); "
+            "print(len(r.tokens))")
+    out = subprocess.run([python, "-c", code], capture_output=True, text=True, check=True, env=env, cwd=tmp_path)
+    version, location, n = out.stdout.split()
+    assert version == pmtok.__version__
+    assert location.startswith(str(tmp_path / "venv"))
+    assert int(n) == 4 * 9 + 3  # a tetrahedron is its own M0
