@@ -13,6 +13,9 @@ option(PMTOK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMTOK_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(PMTOK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PMTOK_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)
+if(PMTOK_BUILD_TESTS)
+  enable_testing()  # before any directory adds a test (python/ adds the pytest suite)
+endif()
 
 if(PMTOK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -79,7 +82,6 @@ endif()
 
 # ---- tests -------------------------------------------------------------------------------------
 if(PMTOK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(PMTOK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

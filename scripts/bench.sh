@@ -38,7 +38,7 @@ fi
 
 if [ "$build" = 1 ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DPMTOK_BUILD_BENCH=ON -DPMTOK_BUILD_TESTS=OFF >/dev/null
-  cmake --build "$BUILD" --target pmtok_bench pmtok_bench_memory -j2
+  cmake --build "$BUILD" --target pmtok_bench pmtok_bench_memory pmtok_python -j2
 fi
 BENCH="$BUILD/bench/pmtok_bench"
 MEMORY="$BUILD/bench/pmtok_bench_memory"
@@ -57,6 +57,9 @@ if [ "$smoke" = 1 ]; then
   "$BENCH" --smoke --benchmark_format=json --benchmark_out_format=json --benchmark_out="$OUT" "${pass[@]}" >/dev/null
   "$MEMORY" --mesh=torus100k | tee "$OUTDIR/memory-torus100k.txt"
   python3 "$ROOT/bench/report.py" "$OUT" "$OUTDIR/memory-torus100k.txt" || true
+  if [ -d "$BUILD/python/pmtok" ]; then
+    PYTHONPATH="$BUILD/python" /usr/bin/python3 "$ROOT/bench/python_bench.py" --quick
+  fi
   exit 0
 fi
 
@@ -69,3 +72,6 @@ for mesh in ico8 torus1M; do
 done
 echo "== total: $(( $(date +%s) - start )) s"
 python3 "$ROOT/bench/report.py" "$OUT" "$OUTDIR"/memory-*.txt
+if [ -d "$BUILD/python/pmtok" ]; then
+  PYTHONPATH="$BUILD/python" /usr/bin/python3 "$ROOT/bench/python_bench.py"
+fi

@@ -107,29 +107,21 @@ std::vector<Token> to_tokens(const py::handle& h, const char* what) {
     return out;
 }
 
-py::array_t<double> from_positions(const std::vector<Vec3>& positions) {
-    py::array_t<double> a({py::ssize_t(positions.size()), py::ssize_t(3)});
-    double* p = a.mutable_data();
-    for (size_t i = 0; i < positions.size(); ++i)
-        for (int c = 0; c < 3; ++c) p[3 * i + c] = positions[i][c];
+namespace {
+// An (N, 3) array of `Out` from N rows of three numbers.
+template <class Out, class Row>
+py::array_t<Out> rows_of_3(const std::vector<Row>& rows) {
+    py::array_t<Out> a({py::ssize_t(rows.size()), py::ssize_t(3)});
+    Out* p = a.mutable_data();
+    for (size_t i = 0; i < rows.size(); ++i)
+        for (int c = 0; c < 3; ++c) p[3 * i + c] = Out(rows[i][c]);
     return a;
 }
+}  // namespace
 
-py::array_t<uint16_t> from_grid_points(const std::vector<GridPoint>& points) {
-    py::array_t<uint16_t> a({py::ssize_t(points.size()), py::ssize_t(3)});
-    uint16_t* p = a.mutable_data();
-    for (size_t i = 0; i < points.size(); ++i)
-        for (int c = 0; c < 3; ++c) p[3 * i + c] = points[i][c];
-    return a;
-}
-
-py::array_t<int64_t> from_triangles(const std::vector<Triangle>& faces) {
-    py::array_t<int64_t> a({py::ssize_t(faces.size()), py::ssize_t(3)});
-    int64_t* p = a.mutable_data();
-    for (size_t i = 0; i < faces.size(); ++i)
-        for (int c = 0; c < 3; ++c) p[3 * i + c] = faces[i][c];
-    return a;
-}
+py::array_t<double> from_positions(const std::vector<Vec3>& positions) { return rows_of_3<double>(positions); }
+py::array_t<uint16_t> from_grid_points(const std::vector<GridPoint>& points) { return rows_of_3<uint16_t>(points); }
+py::array_t<int64_t> from_triangles(const std::vector<Triangle>& faces) { return rows_of_3<int64_t>(faces); }
 
 py::array_t<uint16_t> from_tokens(const std::vector<Token>& tokens) {
     py::array_t<uint16_t> a(static_cast<py::ssize_t>(tokens.size()));
