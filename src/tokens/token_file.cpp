@@ -4,20 +4,13 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <iterator>
-#include <limits>
-#include <sstream>
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
-#include "pmtok/atomic_file.hpp"
+#include "tokens/npy_header.hpp"
 #include "util/json_depth.hpp"
+#include "util/read_file.hpp"
 
 namespace pmtok {
 
@@ -27,9 +20,6 @@ namespace {
 
 constexpr char kFormatName[] = "pmtok.tokens";
 constexpr int kFormatVersion = 1;
-constexpr char kNpyMagic[] = "\x93NUMPY";
-constexpr size_t kNpyMagicLen = 6;
-constexpr size_t kNpyAlign = 64;
 
 std::string lower(std::string s) {
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -38,251 +28,6 @@ std::string lower(std::string s) {
 
 [[noreturn]] void fail(ErrorKind kind, const std::string& name, const std::string& what) {
     throw Error(kind, name + ": " + what);
-}
-
-// ---- writing files atomically ------------------------------------------------------------------
-
-void write_stdout(const std::string& bytes) {
-    std::cout.flush();
-    if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size())
-        throw Error(ErrorKind::io, std::string("-: cannot write to stdout: ") + std::strerror(errno));
-    if (std::fflush(stdout) != 0)
-        throw Error(ErrorKind::io, std::string("-: cannot write to stdout: ") + std::strerror(errno));
-}
-
-void write_atomically(const std::string& path, const std::string& bytes) {
-    if (path == "-") return write_stdout(bytes);
-    write_file_atomically(path, bytes);
-}
-
-std::string read_all(const std::string& path) {
-    if (path == "-") {
-        std::string bytes((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
-        if (std::cin.bad()) fail(ErrorKind::io, path, "cannot read stdin");
-        return bytes;
-    }
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) fail(ErrorKind::io, path, "is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(ErrorKind::io, path, std::string("cannot open: ") + std::strerror(errno));
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) fail(ErrorKind::io, path, "read failed");
-    return bytes;
-}
-
-// ---- npy -----------------------------------------------------------------------------------------
-
-template <class T>
-std::string npy_bytes(const std::vector<T>& values, const char* descr) {
-    // The dictionary as NumPy's format.py writes it: keys sorted, repr'ed values, a trailing ", ".
-    std::string dict = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
-                       std::to_string(values.size()) + ",), }";
-    // NumPy leaves room to grow the first axis in place (GROWTH_AXIS_MAX_DIGITS = 21).
-    const size_t digits = std::to_string(values.size()).size();
-    if (digits < 21) dict.append(21 - digits, ' ');
-    // Version 1.0 stores the header length in 2 bytes; 2.0 in 4.
-    int major = 1;
-    size_t prefix = kNpyMagicLen + 2 + 2;
-    size_t hlen = dict.size() + 1;  // + '\n'
-    size_t pad = kNpyAlign - (prefix + hlen) % kNpyAlign;
-    if (hlen + pad > 65535) {
-        major = 2;
-        prefix = kNpyMagicLen + 2 + 4;
-        pad = kNpyAlign - (prefix + hlen) % kNpyAlign;
-    }
-    const size_t header_len = hlen + pad;
-    std::string out;
-    out.reserve(prefix + header_len + values.size() * sizeof(T));
-    out.append(kNpyMagic, kNpyMagicLen);
-    out.push_back(char(major));
-    out.push_back(0);
-    const int len_bytes = major == 1 ? 2 : 4;
-    for (int i = 0; i < len_bytes; ++i) out.push_back(char((header_len >> (8 * i)) & 0xff));
-    out += dict;
-    out.append(pad, ' ');
-    out.push_back('\n');
-    for (const T v : values)
-        for (size_t i = 0; i < sizeof(T); ++i) out.push_back(char((uint64_t(v) >> (8 * i)) & 0xff));
-    return out;
-}
-
-// A strict reader of the header dictionary: a Python dict literal whose keys are strings and whose
-// values are strings, True/False, or tuples of non-negative integers.
-struct NpyHeader {
-    std::string descr;
-    bool fortran_order = true;
-    std::vector<uint64_t> shape;
-};
-
-class DictParser {
-public:
-    DictParser(const std::string& text, const std::string& name) : s_(text), name_(name) {}
-
-    NpyHeader parse() {
-        NpyHeader h;
-        bool seen_descr = false, seen_order = false, seen_shape = false;
-        skip_ws();
-        expect('{');
-        for (;;) {
-            skip_ws();
-            if (peek() == '}') {
-                ++i_;
-                break;
-            }
-            const std::string key = parse_string();
-            skip_ws();
-            expect(':');
-            skip_ws();
-            if (key == "descr") {
-                if (seen_descr) bad("duplicate key 'descr'");
-                seen_descr = true;
-                h.descr = parse_string();
-            } else if (key == "fortran_order") {
-                if (seen_order) bad("duplicate key 'fortran_order'");
-                seen_order = true;
-                h.fortran_order = parse_bool();
-            } else if (key == "shape") {
-                if (seen_shape) bad("duplicate key 'shape'");
-                seen_shape = true;
-                h.shape = parse_tuple();
-            } else {
-                bad("unexpected key '" + key + "'");
-            }
-            skip_ws();
-            if (peek() == ',') {
-                ++i_;
-                continue;
-            }
-            skip_ws();
-            if (peek() != '}') bad("expected ',' or '}'");
-        }
-        while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
-        if (i_ != s_.size()) bad("unexpected characters after the dictionary");
-        if (!seen_descr) bad("missing key 'descr'");
-        if (!seen_order) bad("missing key 'fortran_order'");
-        if (!seen_shape) bad("missing key 'shape'");
-        return h;
-    }
-
-private:
-    [[noreturn]] void bad(const std::string& what) const { fail(ErrorKind::parse, name_, "npy header: " + what); }
-    char peek() const { return i_ < s_.size() ? s_[i_] : '\0'; }
-    void skip_ws() {
-        while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t')) ++i_;
-    }
-    void expect(char c) {
-        if (peek() != c) bad(std::string("expected '") + c + "'");
-        ++i_;
-    }
-    std::string parse_string() {
-        const char q = peek();
-        if (q != '\'' && q != '"') bad("expected a quoted string");
-        ++i_;
-        const size_t start = i_;
-        while (i_ < s_.size() && s_[i_] != q) {
-            if (s_[i_] == '\\' || s_[i_] == '\n') bad("unsupported character in a string");
-            ++i_;
-        }
-        if (i_ == s_.size()) bad("unterminated string");
-        return s_.substr(start, i_++ - start);
-    }
-    bool parse_bool() {
-        if (s_.compare(i_, 4, "True") == 0) return i_ += 4, true;
-        if (s_.compare(i_, 5, "False") == 0) return i_ += 5, false;
-        bad("expected True or False");
-    }
-    uint64_t parse_uint() {
-        if (!std::isdigit(static_cast<unsigned char>(peek()))) bad("expected a non-negative integer in 'shape'");
-        uint64_t v = 0;
-        while (std::isdigit(static_cast<unsigned char>(peek()))) {
-            const uint64_t d = uint64_t(s_[i_++] - '0');
-            if (v > (std::numeric_limits<uint64_t>::max() - d) / 10) bad("a dimension in 'shape' overflows");
-            v = v * 10 + d;
-        }
-        if (peek() == 'L') ++i_;  // Python 2 longs
-        return v;
-    }
-    std::vector<uint64_t> parse_tuple() {
-        expect('(');
-        std::vector<uint64_t> dims;
-        skip_ws();
-        if (peek() == ')') {
-            ++i_;
-            return dims;
-        }
-        for (;;) {
-            skip_ws();
-            dims.push_back(parse_uint());
-            skip_ws();
-            if (peek() == ',') {
-                ++i_;
-                skip_ws();
-                if (peek() == ')') {
-                    ++i_;
-                    return dims;
-                }
-                continue;
-            }
-            if (peek() == ')') {
-                if (dims.size() == 1) bad("'shape' is not a tuple (a 1-tuple needs a trailing comma)");
-                ++i_;
-                return dims;
-            }
-            bad("expected ',' or ')' in 'shape'");
-        }
-    }
-
-    const std::string& s_;
-    const std::string& name_;
-    size_t i_ = 0;
-};
-
-template <class T>
-std::vector<T> parse_npy(const std::string& bytes, const std::string& name, const char* descr) {
-    if (bytes.size() < kNpyMagicLen || bytes.compare(0, kNpyMagicLen, kNpyMagic, kNpyMagicLen) != 0)
-        fail(ErrorKind::parse, name, "not an npy file (bad magic)");
-    if (bytes.size() < kNpyMagicLen + 2) fail(ErrorKind::parse, name, "npy file truncated in the version");
-    const unsigned major = static_cast<unsigned char>(bytes[6]), minor = static_cast<unsigned char>(bytes[7]);
-    if ((major != 1 && major != 2 && major != 3) || minor != 0)
-        fail(ErrorKind::parse, name,
-             "unsupported npy format version " + std::to_string(major) + "." + std::to_string(minor));
-    const size_t len_bytes = major == 1 ? 2 : 4;
-    const size_t prefix = kNpyMagicLen + 2 + len_bytes;
-    if (bytes.size() < prefix) fail(ErrorKind::parse, name, "npy file truncated in the header length");
-    size_t header_len = 0;
-    for (size_t i = 0; i < len_bytes; ++i) header_len |= size_t(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
-    if (bytes.size() - prefix < header_len)
-        fail(ErrorKind::parse, name,
-             "npy header truncated (" + std::to_string(header_len) + " bytes announced, " +
-                 std::to_string(bytes.size() - prefix) + " present)");
-    const std::string header = bytes.substr(prefix, header_len);
-    if (header.empty() || header.back() != '\n') fail(ErrorKind::parse, name, "npy header does not end with a newline");
-    if (major != 3)
-        for (const char c : header)
-            if (static_cast<unsigned char>(c) >= 0x80) fail(ErrorKind::parse, name, "npy header is not ASCII");
-    const NpyHeader h = DictParser(header, name).parse();
-    if (h.descr != descr)
-        fail(ErrorKind::parse, name, "npy dtype is '" + h.descr + "', expected '" + descr + "'");
-    if (h.fortran_order) fail(ErrorKind::parse, name, "npy array is in Fortran order");
-    if (h.shape.size() != 1)
-        fail(ErrorKind::parse, name, "npy array has " + std::to_string(h.shape.size()) + " dimensions, expected 1");
-    const uint64_t count = h.shape[0];
-    const size_t data_bytes = bytes.size() - prefix - header_len;
-    if (count > data_bytes / sizeof(T))
-        fail(ErrorKind::parse, name,
-             "npy data truncated: shape says " + std::to_string(count) + " items, the file holds " +
-                 std::to_string(data_bytes) + " bytes");
-    if (count * sizeof(T) != data_bytes)
-        fail(ErrorKind::parse, name,
-             "npy file has " + std::to_string(data_bytes - count * sizeof(T)) + " bytes after the data");
-    std::vector<T> out(static_cast<size_t>(count));
-    const unsigned char* p = reinterpret_cast<const unsigned char*>(bytes.data()) + prefix + header_len;
-    for (size_t i = 0; i < out.size(); ++i) {
-        uint64_t v = 0;
-        for (size_t b = 0; b < sizeof(T); ++b) v |= uint64_t(p[i * sizeof(T) + b]) << (8 * b);
-        out[i] = T(v);
-    }
-    return out;
 }
 
 // ---- txt -----------------------------------------------------------------------------------------
@@ -464,17 +209,17 @@ std::string format_token_file(const TokenFile& file, TokenFormat format) {
     switch (format) {
         case TokenFormat::json: return json_bytes(file);
         case TokenFormat::txt: return txt_bytes(file.tokens);
-        case TokenFormat::npy: return npy_bytes(file.tokens, "<u2");
+        case TokenFormat::npy: return npy_bytes_u16(file.tokens);
     }
     throw Error(ErrorKind::invalid_argument, "unknown token format");
 }
 
 void write_token_file(const std::string& path, const TokenFile& file, TokenFormat format) {
-    write_atomically(path, format_token_file(file, format));
+    write_file_or_stdout(path, format_token_file(file, format));
 }
 
 TokenFormat detect_token_format(const std::string& bytes) {
-    if (bytes.compare(0, kNpyMagicLen, kNpyMagic, kNpyMagicLen) == 0) return TokenFormat::npy;
+    if (bytes.compare(0, kNpyMagic.size(), kNpyMagic) == 0) return TokenFormat::npy;
     size_t i = 0;
     if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;  // a UTF-8 byte order mark
     while (i < bytes.size() && is_blank(bytes[i])) ++i;
@@ -491,7 +236,7 @@ TokenFile parse_token_file(const std::string& bytes, const std::string& name, ui
         case TokenFormat::npy: {
             TokenFile f;
             f.vocab = Vocabulary::reference(bins);
-            f.tokens = parse_npy<uint16_t>(bytes, name, "<u2");
+            f.tokens = parse_npy_u16(bytes, name);
             return f;
         }
         case TokenFormat::txt: {
@@ -505,24 +250,7 @@ TokenFile parse_token_file(const std::string& bytes, const std::string& name, ui
 }
 
 TokenFile read_token_file(const std::string& path, uint32_t bins) {
-    return parse_token_file(read_all(path), path, bins);
+    return parse_token_file(read_file(path), path, bins);
 }
-
-std::string npy_bytes_u16(const std::vector<uint16_t>& values) { return npy_bytes(values, "<u2"); }
-std::string npy_bytes_u64(const std::vector<uint64_t>& values) { return npy_bytes(values, "<u8"); }
-void write_npy_u16(const std::string& path, const std::vector<uint16_t>& values) {
-    write_atomically(path, npy_bytes_u16(values));
-}
-void write_npy_u64(const std::string& path, const std::vector<uint64_t>& values) {
-    write_atomically(path, npy_bytes_u64(values));
-}
-std::vector<uint16_t> parse_npy_u16(const std::string& bytes, const std::string& name) {
-    return parse_npy<uint16_t>(bytes, name, "<u2");
-}
-std::vector<uint64_t> parse_npy_u64(const std::string& bytes, const std::string& name) {
-    return parse_npy<uint64_t>(bytes, name, "<u8");
-}
-std::vector<uint16_t> read_npy_u16(const std::string& path) { return parse_npy_u16(read_all(path), path); }
-std::vector<uint64_t> read_npy_u64(const std::string& path) { return parse_npy_u64(read_all(path), path); }
 
 }  // namespace pmtok
