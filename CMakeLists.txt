@@ -49,7 +49,9 @@ target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen 
                       Threads::Threads)
 set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 4x4 matrices that CGAL's quadrics use.
-set_source_files_properties(src/progressive/simplify_cgal.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/progressive/simplify_cgal.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 # ---- the command-line tool ---------------------------------------------------------------------
 find_package(CLI11 REQUIRED)

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libbenchmark-dev libmeshoptimizer-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-pip python3-venv python3-setuptools
   python3-wheel python3-torch python3-dask python3-distributed
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
