@@ -19,8 +19,9 @@ target=$1
 seconds=${2:-60}
 case " ${TARGETS[*]} all " in *" $target "*) ;; *) echo "fuzz.sh: unknown target '$target'" >&2; exit 1 ;; esac
 
-CXX=clang++ CC=clang cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPMTOK_FUZZ=ON \
-  -DPMTOK_BUILD_TESTS=OFF -DPMTOK_BUILD_BENCH=OFF -DPMTOK_BUILD_PYTHON=OFF >/dev/null
+# An existing fuzz build is reused as it is (CI's also builds the tests).
+[ -f "$BUILD/CMakeCache.txt" ] || CXX=clang++ CC=clang cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPMTOK_FUZZ=ON -DPMTOK_BUILD_TESTS=OFF -DPMTOK_BUILD_BENCH=OFF -DPMTOK_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" --target pmtok_cli $(printf 'fuzz_%s ' "${TARGETS[@]}") >/dev/null
 
 # Seeds: every format of the bunny's coarse levels, token files of each kind, token streams.
