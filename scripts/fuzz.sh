@@ -44,7 +44,14 @@ if [ ! -d "$seeds" ]; then
   for fmt in json txt npy; do
     ASAN_OPTIONS=detect_leaks=0 "$cli" encode "$ROOT/data/bunny.obj" --max-tokens 300 -o "$seeds/token_file/bunny.$fmt"
   done
-  ASAN_OPTIONS=detect_leaks=0 "$cli" encode "$ROOT/data/bunny.obj" --bins 16 --max-tokens 400 -o "$tmp/b16.npy"
+  # An icosahedron: valid at 16 bins, where the bunny is not, and it simplifies to a tetrahedron.
+  { echo "v 0 1 1.618"; echo "v 0 -1 1.618"; echo "v 0 1 -1.618"; echo "v 0 -1 -1.618"
+    echo "v 1 1.618 0"; echo "v -1 1.618 0"; echo "v 1 -1.618 0"; echo "v -1 -1.618 0"
+    echo "v 1.618 0 1"; echo "v -1.618 0 1"; echo "v 1.618 0 -1"; echo "v -1.618 0 -1"
+    for f in "1 9 2" "1 2 10" "1 10 6" "1 6 5" "1 5 9" "2 9 7" "2 7 8" "2 8 10" "9 5 11" "9 11 7" \
+             "5 6 3" "5 3 11" "6 10 12" "6 12 3" "10 8 12" "4 3 12" "4 12 8" "4 8 7" "4 7 11" "4 11 3"; do
+      echo "f $f"; done; } >"$tmp/ico.obj"
+  ASAN_OPTIONS=detect_leaks=0 "$cli" encode "$tmp/ico.obj" --bins 16 -o "$tmp/b16.npy"
   # The decoder target reads byte 0 as bins - 2 (14: 16 bins), byte 1 as the budget, then token ids.
   /usr/bin/python3 - "$tmp/b16.npy" "$seeds/decoder" <<'PY'
 import sys, numpy as np
@@ -63,7 +70,7 @@ run() {
   echo "== fuzz_$t for ${seconds}s"
   ASAN_OPTIONS=detect_leaks=1 "$BUILD/fuzz/fuzz_$t" "${dict[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 \
     -timeout=20 -print_final_stats=1 \
-    -artifact_prefix="$BUILD/findings/$t/" "$BUILD/corpus/$t" "$seeds/$t" 2>&1 | grep -E "^(#[0-9]+ +DONE|stat::|==[0-9]+==ERROR|pmtok fuzz|SUMMARY)" || true
+    -artifact_prefix="$BUILD/findings/$t/" "$BUILD/corpus/$t" "$seeds/$t" 2>&1 | grep -E "^(#[0-9]+[[:space:]]+DONE|stat::|==[0-9]+==ERROR|pmtok fuzz|SUMMARY)" || true
   if ls "$BUILD/findings/$t"/* >/dev/null 2>&1; then
     echo "fuzz_$t: findings in $BUILD/findings/$t" >&2
     return 1
