@@ -32,7 +32,10 @@ target_include_directories(pmtok
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(pmtok PUBLIC cxx_std_17)
-target_compile_options(pmtok PRIVATE -Wall -Wextra)
+# Token sequences must not depend on the build (docs/format.md, "Determinism"): no fused
+# multiply-adds the source does not write. After CMAKE_CXX_FLAGS on the command line, so it wins;
+# src/util/fp.hpp also refuses -ffast-math and rounds its products whatever this says.
+target_compile_options(pmtok PRIVATE -Wall -Wextra -ffp-contract=off)
 target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL_DISABLE_GMP=1)
 target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen nlohmann_json::nlohmann_json
                       Threads::Threads)

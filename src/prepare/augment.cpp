@@ -1,4 +1,5 @@
 #include "pmtok/prepare.hpp"
+#include "util/fp.hpp"
 
 namespace pmtok {
 namespace {
@@ -14,7 +15,8 @@ uint64_t mix(uint64_t x) {
 struct Stream {
     uint64_t state;
     uint64_t next() { return mix(state++); }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1.0p-53; }
+    // Products rounded before they are added (util/fp.hpp), so no build fuses them differently.
+    double uniform(double lo, double hi) { return lo + fp::rounded((hi - lo) * double(next() >> 11) * 0x1.0p-53); }
 };
 
 }  // namespace
@@ -38,7 +40,7 @@ void augment(Mesh& m, const Augmentation& a) {
             const double nx = z, nz = -x;
             x = nx, z = nz;
         }
-        p = {x * a.scale + a.shift[0], p[1] * a.scale + a.shift[1], z * a.scale + a.shift[2]};
+        p = {fp::mul(x, a.scale) + a.shift[0], fp::mul(p[1], a.scale) + a.shift[1], fp::mul(z, a.scale) + a.shift[2]};
     }
 }
 

@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "pmtok/prepare.hpp"
+#include "util/fp.hpp"
 
 namespace pmtok {
 
@@ -11,7 +12,8 @@ void normalize(Mesh& mesh, const Bounds& b) {
         center[a] = (b.min[a] + b.max[a]) / 2;
         extent = std::max(extent, b.max[a] - b.min[a]);
     }
-    // Evaluated exactly as the reference writes it, so grid cells agree bit for bit.
+    // Evaluated exactly as the reference writes it, so grid cells agree bit for bit. No product here or
+    // in quantize_coordinate() feeds an addition, so there is nothing to contract (util/fp.hpp).
     for (Vec3& p : mesh.positions)
         for (int a = 0; a < 3; ++a) p[a] = (p[a] - center[a]) * 2 / extent;
 }
