@@ -14,6 +14,7 @@
 #include <tiny_gltf.h>
 
 #include "io/formats.hpp"
+#include "util/fp.hpp"
 #include "util/json_depth.hpp"
 
 namespace pmtok::io {
@@ -21,6 +22,8 @@ namespace pmtok::io {
 namespace {
 
 using Mat4 = std::array<double, 16>;  // column-major, like glTF: m[col * 4 + row]
+// Positions feed the grid, so every product below is rounded before it is summed (util/fp.hpp).
+using fp::mul;
 
 constexpr Mat4 kIdentity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 
@@ -29,7 +32,7 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
     for (int col = 0; col < 4; ++col)
         for (int row = 0; row < 4; ++row) {
             double s = 0;
-            for (int k = 0; k < 4; ++k) s += a[k * 4 + row] * b[col * 4 + k];
+            for (int k = 0; k < 4; ++k) s += mul(a[k * 4 + row], b[col * 4 + k]);
             r[col * 4 + row] = s;
         }
     return r;
@@ -50,13 +53,13 @@ Mat4 local_transform(const tinygltf::Node& node) {
     if (node.rotation.size() == 4)
         for (int i = 0; i < 4; ++i) q[i] = node.rotation[size_t(i)];
     const double x = q[0], y = q[1], z = q[2], w = q[3];
-    const double n = x * x + y * y + z * z + w * w;
+    const double n = mul(x, x) + mul(y, y) + mul(z, z) + mul(w, w);
     const double k = n > 0 ? 2.0 / n : 0.0;  // also right for quaternions that are not unit length
     // Rotation matrix R (row, col).
     const double r[3][3] = {
-        {1 - k * (y * y + z * z), k * (x * y - z * w), k * (x * z + y * w)},
-        {k * (x * y + z * w), 1 - k * (x * x + z * z), k * (y * z - x * w)},
-        {k * (x * z - y * w), k * (y * z + x * w), 1 - k * (x * x + y * y)},
+        {1 - mul(k, mul(y, y) + mul(z, z)), mul(k, mul(x, y) - mul(z, w)), mul(k, mul(x, z) + mul(y, w))},
+        {mul(k, mul(x, y) + mul(z, w)), 1 - mul(k, mul(x, x) + mul(z, z)), mul(k, mul(y, z) - mul(x, w))},
+        {mul(k, mul(x, z) - mul(y, w)), mul(k, mul(y, z) + mul(x, w)), 1 - mul(k, mul(x, x) + mul(y, y))},
     };
     Mat4 m = kIdentity;
     for (int col = 0; col < 3; ++col)
@@ -68,8 +71,8 @@ Mat4 local_transform(const tinygltf::Node& node) {
 }
 
 double det3(const Mat4& m) {
-    return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
-           m[8] * (m[1] * m[6] - m[5] * m[2]);
+    return mul(m[0], mul(m[5], m[10]) - mul(m[9], m[6])) - mul(m[4], mul(m[1], m[10]) - mul(m[9], m[2])) +
+           mul(m[8], mul(m[1], m[6]) - mul(m[5], m[2]));
 }
 
 bool is_compression_extension(const std::string& name) {
@@ -418,8 +421,9 @@ private:
             const Vec3 q{component(p, ct, a.normalized), component(p + csz, ct, a.normalized),
                          component(p + 2 * csz, ct, a.normalized)};
             if (identity) return q;
-            return {w[0] * q[0] + w[4] * q[1] + w[8] * q[2] + w[12], w[1] * q[0] + w[5] * q[1] + w[9] * q[2] + w[13],
-                    w[2] * q[0] + w[6] * q[1] + w[10] * q[2] + w[14]};
+            return {mul(w[0], q[0]) + mul(w[4], q[1]) + mul(w[8], q[2]) + w[12],
+                    mul(w[1], q[0]) + mul(w[5], q[1]) + mul(w[9], q[2]) + w[13],
+                    mul(w[2], q[0]) + mul(w[6], q[1]) + mul(w[10], q[2]) + w[14]};
         };
         const size_t base = mesh_.positions.size();
         mesh_.positions.reserve(base + a.count);

@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# Checks that token sequences do not depend on how pmtok was compiled (docs/format.md, "Determinism").
+# Builds variants of the library and CLI and compares, byte for byte, the `pmtok dataset` output of
+# each with the reference build's on: the bundled meshes (data/), generated meshes full of equal
+# costs (scripts/tie_meshes.py) and the dev corpus when ../shared/corpus/dev exists; at 128 and 1024
+# bins, with --augment, and with both engines. One unit per shard, so each differing file names a mesh.
+#
+#   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus]
+#
+# Variants: O0 (the system compiler, -O0); when the CPU has FMA and clang++ exists (else skipped, with a
+# message) clang-fma (clang++ -O3 -march=native -ffp-contract=fast) and clang-fma-forced, the same
+# with -ffp-contract=fast appended after the library's own -ffp-contract=off: it checks that the fast
+# engine's arithmetic needs no flag (the cgal engine does, so it is not compared there). --reference is
+# the build to compare against (default <repo>/build, which must hold the pmtok binary); --work holds
+# the variant builds and outputs (default <repo>/build-determinism). Exit 0 when everything matches,
+# 1 when a sequence differs, 2 when a build or a run fails.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+REF=$ROOT/build
+WORK=$ROOT/build-determinism
+CORPUS=${PMTOK_CORPUS_DIR:-$ROOT/../shared/corpus/dev}
+build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --reference) REF=$2; shift ;;
+    --work) WORK=$2; shift ;;
+    --no-build) build=0 ;;
+    --no-corpus) CORPUS="" ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) echo "unknown argument: $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+[ -x "$REF/pmtok" ] || { echo "no reference binary $REF/pmtok (build it first)" >&2; exit 2; }
+mkdir -p "$WORK"
+start=$SECONDS
+
+# ---- variants: name, compiler, flags ---------------------------------------------------------------
+variants=(O0)
+declare -A cxx=([O0]=c++) flags=([O0]="-O0") launcher=([O0]="")
+if ! grep -qw fma /proc/cpuinfo; then
+  echo "skip clang-fma: this CPU has no FMA, so contraction cannot change anything here"
+elif ! command -v clang++ >/dev/null; then
+  echo "skip clang-fma: no clang++"
+else
+  variants+=(clang-fma clang-fma-forced)
+  cxx[clang-fma]=clang++ cxx[clang-fma-forced]=clang++
+  flags[clang-fma]="-O3 -march=native -ffp-contract=fast" flags[clang-fma-forced]=${flags[clang-fma]}
+  # A compiler launcher that puts the flag last, where it overrides the library's -ffp-contract=off.
+  printf '#!/bin/sh\nexec "$@" -ffp-contract=fast\n' >"$WORK/contract-last.sh"
+  chmod +x "$WORK/contract-last.sh"
+  launcher[clang-fma]="" launcher[clang-fma-forced]=$WORK/contract-last.sh
+fi
+for v in "${variants[@]}"; do
+  if [ "$build" = 1 ]; then
+    echo "== build $v: ${cxx[$v]} ${flags[$v]}"
+    # Build type None: CMAKE_CXX_FLAGS alone, as a user's flags would be given.
+    CXX=${cxx[$v]} cmake -S "$ROOT" -B "$WORK/$v" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="${flags[$v]}" \
+      -DCMAKE_CXX_COMPILER_LAUNCHER="${launcher[$v]}" -DPMTOK_BUILD_TESTS=OFF -DPMTOK_BUILD_BENCH=OFF >/dev/null || exit 2
+    cmake --build "$WORK/$v" --target pmtok_cli -j 2 >/dev/null || exit 2
+  fi
+  [ -x "$WORK/$v/pmtok" ] || { echo "no $WORK/$v/pmtok" >&2; exit 2; }
+done
+echo "== builds done after $((SECONDS - start)) s"
+
+# ---- inputs ------------------------------------------------------------------------------------------
+python3 "$ROOT/scripts/tie_meshes.py" "$WORK/ties"
+small=("$ROOT/data" "$WORK/ties")
+all=("${small[@]}")
+if [ -n "$CORPUS" ] && [ -d "$CORPUS" ]; then
+  all+=("$CORPUS")
+else
+  echo "skip corpus: ${CORPUS:-disabled} is absent"
+fi
+
+# ---- runs: name | options | inputs ------------------------------------------------------------------
+configs=(
+  "fast-128|--bins 128|all"
+  "fast-1024|--bins 1024|all"
+  "fast-augment|--bins 128 --augment 3 --seed 7|all"
+  "cgal-128|--bins 128 --engine cgal|all"
+  "cgal-augment|--bins 1024 --engine cgal --augment 2 --seed 3|small"
+)
+# Every output file but the summary's timing block, as "sha256  name" lines.
+digest() {
+  (cd "$1" && for f in *; do
+     if [ "$f" = summary.json ]; then python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("timing"); print(json.dumps(d, sort_keys=True))' "$f" | sha256sum | sed "s|-\$|$f|"
+     else sha256sum "$f"; fi
+   done)
+}
+status=0
+for c in "${configs[@]}"; do
+  IFS='|' read -r name opts set <<<"$c"
+  if [ "$set" = all ]; then inputs=("${all[@]}"); else inputs=("${small[@]}"); fi
+  compared=()
+  for v in "${variants[@]}"; do
+    [ "$v" = clang-fma-forced ] && [[ "$opts" == *cgal* ]] && continue
+    compared+=("$v")
+  done
+  for b in reference "${compared[@]}"; do
+    bin=$WORK/$b/pmtok
+    [ "$b" = reference ] && bin=$REF/pmtok
+    out=$WORK/out/$b/$name
+    rm -rf "$out"
+    # shellcheck disable=SC2086
+    "$bin" dataset "${inputs[@]}" -o "$out" --shard-size 1 --jobs 2 $opts >/dev/null || { echo "$b $name: pmtok dataset failed" >&2; exit 2; }
+    digest "$out" >"$out.sha256"
+  done
+  units=$(ls "$WORK/out/reference/$name"/tokens-*.npy | wc -l)
+  seqs=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sequences"])' "$WORK/out/reference/$name/summary.json")
+  for v in "${compared[@]}"; do
+    if cmp -s "$WORK/out/reference/$name.sha256" "$WORK/out/$v/$name.sha256"; then
+      echo "$name: $v identical to reference ($units units, $seqs sequences)"
+    else
+      status=1
+      echo "$name: $v DIFFERS from reference:"
+      { diff "$WORK/out/reference/$name.sha256" "$WORK/out/$v/$name.sha256" || true; } | sed -n 's/^> [0-9a-f]*  tokens-\([0-9]*\)\.npy/\1/p' |
+        while read -r shard; do
+          echo "  $(grep -o '"input":"[^"]*","variant":[0-9]*' "$WORK/out/reference/$name/manifest-$shard.jsonl")"
+        done | sort | head -20 || true
+      echo "  ($(diff "$WORK/out/reference/$name.sha256" "$WORK/out/$v/$name.sha256" | grep -c '^>' || true) files differ)"
+    fi
+  done
+done
+echo "== done after $((SECONDS - start)) s"
+exit $status
