@@ -7,7 +7,8 @@
 #
 #   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus]
 #
-# Variants: O0 (the system compiler, -O0); when the CPU has FMA and clang++ exists (else skipped, with a
+# Variants (each with -DNDEBUG, as Release has: CGAL checks preconditions otherwise): O0 (the system
+# compiler, -O0); when the CPU has FMA and clang++ exists (else skipped, with a
 # message) clang-fma (clang++ -O3 -march=native -ffp-contract=fast) and clang-fma-forced, the same
 # with -ffp-contract=fast appended after the library's own -ffp-contract=off: it checks that the fast
 # engine's arithmetic needs no flag (the cgal engine does, so it is not compared there). --reference is
@@ -38,7 +39,7 @@ start=$SECONDS
 
 # ---- variants: name, compiler, flags ---------------------------------------------------------------
 variants=(O0)
-declare -A cxx=([O0]=c++) flags=([O0]="-O0") launcher=([O0]="")
+declare -A cxx=([O0]=c++) flags=([O0]="-O0 -DNDEBUG") launcher=([O0]="")
 if ! grep -qw fma /proc/cpuinfo; then
   echo "skip clang-fma: this CPU has no FMA, so contraction cannot change anything here"
 elif ! command -v clang++ >/dev/null; then
@@ -46,7 +47,7 @@ elif ! command -v clang++ >/dev/null; then
 else
   variants+=(clang-fma clang-fma-forced)
   cxx[clang-fma]=clang++ cxx[clang-fma-forced]=clang++
-  flags[clang-fma]="-O3 -march=native -ffp-contract=fast" flags[clang-fma-forced]=${flags[clang-fma]}
+  flags[clang-fma]="-O3 -DNDEBUG -march=native -ffp-contract=fast" flags[clang-fma-forced]=${flags[clang-fma]}
   # A compiler launcher that puts the flag last, where it overrides the library's -ffp-contract=off.
   printf '#!/bin/sh\nexec "$@" -ffp-contract=fast\n' >"$WORK/contract-last.sh"
   chmod +x "$WORK/contract-last.sh"
@@ -54,11 +55,12 @@ else
 fi
 for v in "${variants[@]}"; do
   if [ "$build" = 1 ]; then
-    echo "== build $v: ${cxx[$v]} ${flags[$v]}"
+    echo "== build $v: ${cxx[$v]} ${flags[$v]}${launcher[$v]:+ (then -ffp-contract=fast)}"
     # Build type None: CMAKE_CXX_FLAGS alone, as a user's flags would be given.
     CXX=${cxx[$v]} cmake -S "$ROOT" -B "$WORK/$v" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="${flags[$v]}" \
-      -DCMAKE_CXX_COMPILER_LAUNCHER="${launcher[$v]}" -DPMTOK_BUILD_TESTS=OFF -DPMTOK_BUILD_BENCH=OFF >/dev/null || exit 2
-    cmake --build "$WORK/$v" --target pmtok_cli -j 2 >/dev/null || exit 2
+      -DCMAKE_CXX_COMPILER_LAUNCHER="${launcher[$v]}" -DPMTOK_BUILD_TESTS=OFF -DPMTOK_BUILD_BENCH=OFF \
+      >"$WORK/$v.log" 2>&1 && cmake --build "$WORK/$v" --target pmtok_cli -j 2 >>"$WORK/$v.log" 2>&1 ||
+      { tail -30 "$WORK/$v.log"; echo "build $v failed: $WORK/$v.log" >&2; exit 2; }
   fi
   [ -x "$WORK/$v/pmtok" ] || { echo "no $WORK/$v/pmtok" >&2; exit 2; }
 done

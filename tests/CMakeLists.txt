@@ -21,3 +21,5 @@ set_source_files_properties(test_oracle.cpp PROPERTIES COMPILE_OPTIONS -Wno-mayb
 if(PMTOK_SANITIZE)
   set_source_files_properties(test_cli.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
+# The golden meshes' generators (sin, cos, sqrt) must give the same inputs on every build of the tests.
+set_source_files_properties(test_determinism.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -92,6 +92,17 @@ inline Mesh grid(int n) {
     return m;
 }
 
+// A flat n x n grid at integer positions: every interior collapse costs exactly 0, so the order is
+// decided by ties alone.
+inline Mesh flat_grid(int n) {
+    Mesh m;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) m.positions.push_back({double(i), 0, double(j)});
+    auto id = [&](int i, int j) { return uint32_t(i * (n + 1) + j); };
+    add_quads(m, n, n, id);
+    return m;
+}
+
 // A fan of k triangles around a centre vertex, open (a boundary vertex at the centre).
 inline Mesh open_fan(int k) {
     Mesh m;

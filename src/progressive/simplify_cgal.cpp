@@ -9,6 +9,7 @@
 
 #include "progressive/engines.hpp"
 #include "progressive/surface_mesh.hpp"
+#include "util/fp.hpp"  // refuses -ffast-math; CGAL's arithmetic relies on -ffp-contract=off (docs/format.md)
 #include "util/stopwatch.hpp"
 
 namespace SMS = CGAL::Surface_mesh_simplification;
