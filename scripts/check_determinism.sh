@@ -7,14 +7,14 @@
 #
 #   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus]
 #
-# Variants (each with -DNDEBUG, as Release has: CGAL checks preconditions otherwise): O0 (the system
-# compiler, -O0); when the CPU has FMA and clang++ exists (else skipped, with a
-# message) clang-fma (clang++ -O3 -march=native -ffp-contract=fast) and clang-fma-forced, the same
-# with -ffp-contract=fast appended after the library's own -ffp-contract=off: it checks that the fast
-# engine's arithmetic needs no flag (the cgal engine does, so it is not compared there). --reference is
-# the build to compare against (default <repo>/build, which must hold the pmtok binary); --work holds
+# Variants, each with -DNDEBUG as Release has (CGAL checks its preconditions otherwise): O0 (the
+# system compiler, -O0); and, when the CPU has FMA and clang++ exists (else skipped with a message),
+# clang-fma (clang++ -O3 -march=native -ffp-contract=fast) and clang-fma-forced, the same with
+# -ffp-contract=fast appended after the library's own -ffp-contract=off, which checks that the fast
+# engine's arithmetic needs no flag (the cgal engine does, so it is not compared there).
+# --reference: the build to compare against (default <repo>/build, holding the pmtok binary); --work:
 # the variant builds and outputs (default <repo>/build-determinism). Exit 0 when everything matches,
-# 1 when a sequence differs, 2 when a build or a run fails.
+# 1 when a sequence differs, 2 when a build or a run fails. About 10 minutes on 2 cores.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
     --work) WORK=$2; shift ;;
     --no-build) build=0 ;;
     --no-corpus) CORPUS="" ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
   shift
