@@ -76,13 +76,16 @@ else
   echo "skip corpus: ${CORPUS:-disabled} is absent"
 fi
 
-# ---- runs: name | options | inputs ------------------------------------------------------------------
+# ---- runs: name | options | inputs | variants left out ------------------------------------------------
+# The cgal engine relies on -ffp-contract=off, so clang-fma-forced is left out of its runs; at -O0 it
+# is about 20x slower, so O0 compares it on the meshes of up to 5000 faces (257 of the corpus's 300).
 configs=(
-  "fast-128|--bins 128|all"
-  "fast-1024|--bins 1024|all"
-  "fast-augment|--bins 128 --augment 3 --seed 7|all"
-  "cgal-128|--bins 128 --engine cgal|all"
-  "cgal-augment|--bins 1024 --engine cgal --augment 2 --seed 3|small"
+  "fast-128|--bins 128|all|"
+  "fast-1024|--bins 1024|all|"
+  "fast-augment|--bins 128 --augment 3 --seed 7|all|"
+  "cgal-128|--bins 128 --engine cgal|all|O0 clang-fma-forced"
+  "cgal-128-5k|--bins 128 --engine cgal --max-faces 5000|all|clang-fma clang-fma-forced"
+  "cgal-augment|--bins 1024 --engine cgal --augment 2 --seed 3|small|clang-fma-forced"
 )
 # Every output file but the summary's timing block, as "sha256  name" lines.
 digest() {
@@ -93,11 +96,12 @@ digest() {
 }
 status=0
 for c in "${configs[@]}"; do
-  IFS='|' read -r name opts set <<<"$c"
+  IFS='|' read -r name opts set skip <<<"$c"
+  t0=$SECONDS
   if [ "$set" = all ]; then inputs=("${all[@]}"); else inputs=("${small[@]}"); fi
   compared=()
   for v in "${variants[@]}"; do
-    [ "$v" = clang-fma-forced ] && [[ "$opts" == *cgal* ]] && continue
+    [[ " $skip " == *" $v "* ]] && continue
     compared+=("$v")
   done
   for b in reference "${compared[@]}"; do
@@ -113,7 +117,7 @@ for c in "${configs[@]}"; do
   seqs=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sequences"])' "$WORK/out/reference/$name/summary.json")
   for v in "${compared[@]}"; do
     if cmp -s "$WORK/out/reference/$name.sha256" "$WORK/out/$v/$name.sha256"; then
-      echo "$name: $v identical to reference ($units units, $seqs sequences)"
+      echo "$name: $v identical to reference ($units units, $seqs sequences; $((SECONDS - t0)) s for all builds)"
     else
       status=1
       echo "$name: $v DIFFERS from reference:"
