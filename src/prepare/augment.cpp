@@ -1,4 +1,5 @@
 #include "pmtok/prepare.hpp"
+#include "util/fp.hpp"
 #include "util/random.hpp"
 
 namespace pmtok {
@@ -22,7 +23,7 @@ void augment(Mesh& m, const Augmentation& a) {
             const double nx = z, nz = -x;
             x = nx, z = nz;
         }
-        p = {x * a.scale + a.shift[0], p[1] * a.scale + a.shift[1], z * a.scale + a.shift[2]};
+        p = {fp::mul(x, a.scale) + a.shift[0], fp::mul(p[1], a.scale) + a.shift[1], fp::mul(z, a.scale) + a.shift[2]};
     }
 }
 

@@ -5,6 +5,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/progressive.hpp"
+#include "util/fp.hpp"
 #include "util/random.hpp"
 
 namespace pmtok {
@@ -35,7 +36,7 @@ struct Mover {
         const Vec3 c = centred(q);
         GridPoint out;
         for (int a = 0; a < 3; ++a) {
-            const double scaled = c[a] * t.scale[a];
+            const double scaled = fp::mul(c[a], t.scale[a]);  // rounded before the sum (util/fp.hpp)
             const double cell = std::floor((scaled + half) + t.shift[a]);
             if (!(cell >= 0 && cell < bins))
                 throw Error(ErrorKind::invalid_argument,
@@ -121,7 +122,7 @@ GridTransform random_grid_transform(const ProgressiveMesh& pm, uint64_t seed, ui
         const double s = std::max(1.0, std::min(rng.uniform(1, max_scale), fits));
         t.scale[a] = s;
         // floor(c * s + half + shift) must stay in [0, bins): shift in [-half - lo*s + 0.5, half - hi*s - 0.5].
-        const double low = -half - lo[a] * s + 0.5, high = half - hi[a] * s - 0.5;
+        const double low = -half - fp::mul(lo[a], s) + 0.5, high = half - fp::mul(hi[a], s) - 0.5;
         t.shift[a] = high > low ? rng.uniform(low, high) : low;
     }
     return t;

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "util/fp.hpp"
+
 namespace pmtok {
 
 // splitmix64's finalizer: tiny and well mixed.
@@ -22,8 +24,9 @@ struct RandomStream {
         return {mix64(mix64(seed) ^ key) ^ mix64(variant)};
     }
     uint64_t next() { return mix64(state++); }
-    // Uniform in [lo, hi): 53 random bits scaled.
-    double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1.0p-53; }
+    // Uniform in [lo, hi): 53 random bits scaled. The product is rounded before it is added
+    // (util/fp.hpp), so no build fuses them differently.
+    double uniform(double lo, double hi) { return lo + fp::rounded((hi - lo) * double(next() >> 11) * 0x1.0p-53); }
 };
 
 }  // namespace pmtok
