@@ -114,6 +114,7 @@ TEST(Corpus, RepairKeepsMoreMeshesAndTheyRoundTrip) {
         }
         PrepareOptions options;
         options.repair = true;
+        options.repair_method = RepairMethod::remove;
         const Prepared p = prepare(mesh, options);
         if (!p.accepted()) continue;
         ++repaired;
@@ -130,4 +131,77 @@ TEST(Corpus, RepairKeepsMoreMeshesAndTheyRoundTrip) {
         std::cout << "  faces removed by repair (share of faces): min " << removed_share.front() << ", median "
                   << removed_share[removed_share.size() / 2] << ", max " << removed_share.back() << "\n";
     EXPECT_GT(repaired, 0u);  // about 6% of the corpus is non-manifold and most of it is repairable
+}
+
+// The cut repair (the default method) on the dev corpus: every mesh is accepted and round-trips
+// exactly, or is rejected with a reason; every accepted mesh is an oriented manifold with unique
+// positions. Prints what each method accepts and what the cut costs (docs/dataset.md quotes it).
+TEST(Corpus, CutRepairKeepsMeshesWholeAndTheyRoundTrip) {
+    const std::vector<std::string> files = corpus_files();
+    if (files.empty()) GTEST_SKIP() << "no corpus at " << PMTOK_CORPUS_DIR << "/dev";
+    size_t read = 0, plain = 0, by_remove = 0, by_cut = 0, cut_lossless = 0, both = 0;
+    size_t removed_remove = 0, removed_cut = 0, copies = 0, moved = 0, far = 0, largest = 0;
+    size_t m0_remove = 0, m0_cut = 0, tokens_remove = 0, tokens_cut = 0, faces_remove = 0, faces_cut = 0;
+    std::map<std::string, size_t> still_rejected;
+    for (const std::string& path : files) {
+        Mesh mesh;
+        try {
+            mesh = read_mesh(path);
+        } catch (const Error&) {
+            continue;
+        }
+        ++read;
+        if (prepare(mesh).accepted()) {
+            ++plain;
+            continue;
+        }
+        PrepareOptions options;
+        options.repair = true;
+        options.repair_method = RepairMethod::remove;
+        const Prepared removed = prepare(mesh, options);
+        options.repair_method = RepairMethod::cut;
+        const Prepared cut = prepare(mesh, options);
+        if (!cut.accepted()) {
+            EXPECT_FALSE(cut.detail.empty()) << path;
+            ++still_rejected[to_string(cut.rejection)];
+            continue;
+        }
+        ASSERT_EQ(check_oriented_manifold(cut.mesh), Rejection::none) << path;
+        EXPECT_LE(cut.report.max_displacement, size_t(kMaxNudge)) << path;
+        ++by_cut;
+        const CleanReport& r = cut.report;
+        cut_lossless += r.faces_removed_by_repair == 0;
+        removed_cut += r.faces_removed_by_repair;
+        copies += r.vertices_cut;
+        moved += r.copies_moved;
+        far += r.copies_moved_far;
+        largest = std::max(largest, r.max_displacement);
+        SequenceStats sc;
+        const std::vector<Token> tokens = serialize(simplify(cut.mesh), Vocabulary{}, 0, &sc);
+        const VerifyResult v = verify_roundtrip(tokens, Vocabulary{}, cut.mesh);
+        EXPECT_TRUE(v.exact) << path << ": " << v.problem;
+        if (removed.accepted()) {
+            ++by_remove;
+            removed_remove += removed.report.faces_removed_by_repair;
+            SequenceStats sr;
+            serialize(simplify(removed.mesh), Vocabulary{}, 0, &sr);
+            ++both;
+            m0_remove += sr.base_faces, m0_cut += sc.base_faces;
+            tokens_remove += sr.tokens, tokens_cut += sc.tokens;
+            faces_remove += sr.faces, faces_cut += sc.faces;
+        }
+    }
+    std::cout << "corpus: " << read << " read; accepted without repair " << plain << ", with --repair=remove "
+              << plain + by_remove << " (faces removed " << removed_remove << "), with --repair=cut "
+              << plain + by_cut << " (" << cut_lossless << " of " << by_cut << " repaired lose no face; faces removed "
+              << removed_cut << ")\n";
+    std::cout << "  cut: " << copies << " vertex copies, " << moved << " moved, " << far
+              << " farther than 1 cell, largest displacement " << largest << "\n";
+    for (const auto& [reason, n] : still_rejected) std::cout << "  still rejected: " << reason << " " << n << "\n";
+    if (both)
+        std::cout << "  meshes both methods repair (" << both << "): M0 faces " << m0_remove << " -> " << m0_cut
+                  << ", tokens per face " << double(tokens_remove) / double(faces_remove) << " -> "
+                  << double(tokens_cut) / double(faces_cut) << "\n";
+    EXPECT_GE(by_cut, by_remove);
+    EXPECT_GE(cut_lossless * 10, by_cut * 9);  // >= 90% of repaired meshes lose no face
 }

@@ -191,7 +191,7 @@ TEST_F(Dataset, AugmentedVariantsAreReproducibleAndVariantZeroIsTheOriginal) {
     DatasetOptions o = options();
     o.variants = 3;
     o.seed = 11;
-    o.repair = true;  // the Moebius strip becomes usable (it loses 1-2 of its 28 faces)
+    o.repair = true;  // the Moebius strip becomes usable (the default repair cuts it open, losing no face)
     o.repair_max = 0.2;
     build_dataset(inputs, (root / "aug").string(), o);
     build_dataset(inputs, (root / "aug2").string(), o);
@@ -201,8 +201,12 @@ TEST_F(Dataset, AugmentedVariantsAreReproducibleAndVariantZeroIsTheOriginal) {
     EXPECT_EQ(lines[0]["variant"], 0);
     EXPECT_EQ(lines[0]["tokens"], encode_file(inputs[0]).tokens.size());
     size_t repaired = 0;
-    for (const Json& line : lines) repaired += line["status"] == "ok" && line["repair_removed"].get<size_t>() > 0;
-    EXPECT_GE(repaired, 3u);  // three variants of the Moebius strip
+    for (const Json& line : lines)
+        if (line["input"].get<std::string>().find("f_moebius") != std::string::npos) {
+            repaired += line["status"] == "ok";
+            EXPECT_EQ(line["repair_removed"], 0);
+        }
+    EXPECT_EQ(repaired, 3u);  // three variants of the Moebius strip
     o.seed = 12;
     build_dataset(inputs, (root / "aug3").string(), o);
     EXPECT_NE(files(root / "aug"), files(root / "aug3"));

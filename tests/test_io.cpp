@@ -850,6 +850,43 @@ TEST(IoGltf, BadFiles) {
               12u);
 }
 
+TEST(IoGltf, Gltf1IsUnsupported) {
+    TempDir tmp;
+    // glTF 1.0 keys its objects by id; tinygltf alone would read an empty scene or fail to parse.
+    const std::string v1 =
+        "{\"asset\": {\"version\": \"1.0\"}, \"scene\": \"s\", \"scenes\": {\"s\": {\"nodes\": [\"n\"]}},"
+        " \"nodes\": {\"n\": {\"meshes\": [\"m\"]}}, \"meshes\": {\"m\": {\"primitives\": []}}}";
+    expect_read_error(ErrorKind::unsupported, tmp.write("v1.gltf", v1), "glTF 1.0 (only glTF 2.0 is read)");
+    const std::string no_asset = "{\"scene\": \"s\", \"scenes\": {\"s\": {\"nodes\": []}}}";
+    expect_read_error(ErrorKind::unsupported, tmp.write("noasset.gltf", no_asset), "glTF 1.0 (only glTF 2.0 is read)");
+    // The same from memory, and a 2.0 file still reads.
+    try {
+        pmtok::read_mesh_from_memory(v1, MeshFormat::gltf, "mem.gltf");
+        ADD_FAILURE() << "no error";
+    } catch (const pmtok::Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::unsupported);
+    }
+    EXPECT_EQ(pmtok::read_mesh(tmp.write("box.gltf", box_gltf_json(data_uri(gltf_buffer())))).faces.size(), 12u);
+}
+
+// Any glTF 1.0 file among the assimp test files is refused the same way.
+TEST(IoGltf, CorpusGltf1FilesAreUnsupported) {
+    const std::filesystem::path dir = std::filesystem::path(PMTOK_CORPUS_DIR) / "formats";
+    if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no corpus at " << dir;
+    size_t checked = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+        if (!e.is_regular_file() || e.path().extension() != ".gltf") continue;
+        std::ifstream in(e.path());
+        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const size_t at = text.find("\"asset\"");
+        const bool v1 = at == std::string::npos || text.find("\"1.0\"", at) < text.find('}', at);
+        if (!v1) continue;
+        ++checked;
+        expect_read_error(ErrorKind::unsupported, e.path().string(), "glTF 1.0");
+    }
+    std::cout << "glTF 1.0 files in the corpus: " << checked << "\n";
+}
+
 TEST(IoGltf, QuantizedAndSparsePositions) {
     TempDir tmp;
     std::string b;

@@ -25,6 +25,7 @@ void expect_usable(const Prepared& p) {
 PrepareOptions with_repair(double max = 0.5) {
     PrepareOptions o;
     o.repair = true;
+    o.repair_method = RepairMethod::remove;  // these tests are about the removal method
     o.repair_max = max;
     return o;
 }

@@ -88,7 +88,7 @@ Command add_dataset(CLI::App& parent) {
         ->check(CLI::Range(1u, 1000u))
         ->capture_default_str();
     app->add_option("--seed", o.seed, "Augmentation seed")->capture_default_str();
-    app->add_flag("--repair", o.repair, "Remove the fewest faces needed to make non-manifold meshes usable");
+    app->add_flag("--repair", o.repair, "Repair meshes cleaning rejects by the default method, cut (docs/format.md 2.1)");
     app->add_option("--repair-max", o.repair_max, "Largest share of faces a repair may remove")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();

@@ -16,12 +16,41 @@ struct InfoOptions {
     uint32_t bins = 128;
     bool json = false;
     unsigned jobs = 1;
+    RepairOptions repair;
 };
+
+// What a repair did: the report's repair fields, or for a mesh still rejected, why.
+Json repair_json(const std::string& method, const Prepared& p) {
+    const CleanReport& r = p.report;
+    Json j;
+    j["method"] = method;
+    j["accepted"] = p.accepted();
+    j["rejection"] = p.accepted() ? Json(nullptr) : Json(to_string(p.rejection));
+    j["detail"] = p.accepted() ? Json(nullptr) : Json(p.detail);
+    j["vertices_cut"] = r.vertices_cut;
+    j["copies_moved"] = r.copies_moved;
+    j["copies_moved_far"] = r.copies_moved_far;
+    j["max_displacement"] = r.max_displacement;
+    j["faces_removed"] = r.faces_removed_by_repair;
+    j["faces_out"] = p.accepted() ? Json(r.faces_out) : Json(nullptr);
+    return j;
+}
+
+std::string repair_text(const Prepared& p) {
+    const CleanReport& r = p.report;
+    if (!p.accepted())
+        return "still rejected: " + std::string(to_string(p.rejection)) + (p.detail.empty() ? "" : " (" + p.detail + ")");
+    return "accepted: " + std::to_string(r.vertices_cut) + " vertices cut, " + std::to_string(r.copies_moved) +
+           " copies moved (at most " + std::to_string(r.max_displacement) + " cells, " +
+           std::to_string(r.copies_moved_far) + " farther than 1), " + std::to_string(r.faces_removed_by_repair) +
+           " faces removed";
+}
 
 // pmtok info reads and prepares; anything but an error outcome has a CleanReport.
 bool is_error(const CheckedEncode& c) { return c.outcome == Outcome::error; }
 
-Json info_json(const std::string& path, const CheckedEncode& c) {
+// `would_repair`: for a mesh rejected without repair, what the default repair would make of it.
+Json info_json(const std::string& path, const CheckedEncode& c, const CheckedEncode* would_repair) {
     Json j;
     j["path"] = path;
     if (is_error(c)) {
@@ -57,10 +86,12 @@ Json info_json(const std::string& path, const CheckedEncode& c) {
         j["rejection"] = to_string(prepared.rejection);
         j["detail"] = prepared.detail;
     }
+    if (would_repair && !is_error(*would_repair))
+        j["with_repair"] = repair_json(to_string(RepairMethod::cut), would_repair->result.prepared);
     return j;
 }
 
-std::string info_text(const std::string& path, const CheckedEncode& checked) {
+std::string info_text(const std::string& path, const CheckedEncode& checked, const CheckedEncode* would_repair) {
     std::ostringstream out;
     const ReadReport& read = checked.result.read;
     const Prepared& prepared = checked.result.prepared;
@@ -87,12 +118,18 @@ std::string info_text(const std::string& path, const CheckedEncode& checked) {
     row("unreferenced vertices", std::to_string(c.unreferenced_vertices));
     row("flipped faces", std::to_string(c.faces_flipped));
     if (c.faces_removed_by_repair) row("faces removed by repair", std::to_string(c.faces_removed_by_repair));
+    if (c.vertices_cut) {
+        row("vertices cut", std::to_string(c.vertices_cut));
+        row("copies moved", std::to_string(c.copies_moved) + " (at most " + std::to_string(c.max_displacement) +
+                                " cells, " + std::to_string(c.copies_moved_far) + " farther than 1)");
+    }
     if (prepared.accepted()) {  // the topology is only computed in full for an accepted mesh
         row("components", std::to_string(c.components));
         row("boundary edges", std::to_string(c.boundary_edges));
         row("boundary loops", std::to_string(c.boundary_loops));
         row("euler characteristic", std::to_string(c.euler_characteristic));
     }
+    if (would_repair && !is_error(*would_repair)) row("with --repair", repair_text(would_repair->result.prepared));
     return out.str();
 }
 
@@ -100,6 +137,11 @@ int run_info(const InfoOptions& o) {
     const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
     EncodeOptions options;
     options.bins = o.bins;
+    options = with_repair(options, o.repair);
+    // Without --repair, a rejected mesh also shows what the default repair would do.
+    EncodeOptions repaired = options;
+    repaired.repair = true;
+    repaired.repair_method = RepairMethod::cut;
     CheckOptions check;
     check.simplify = false;
     Progress progress(inputs.size());
@@ -112,11 +154,14 @@ int run_info(const InfoOptions& o) {
             progress.clear();
             print_error(outcome_reason(path, c));
         }
+        CheckedEncode would;
+        const bool ask = !options.repair && c.outcome == Outcome::rejected;
+        if (ask) would = encode_file_checked(path, repaired, check);
         if (o.json) {
-            meshes.push_back(info_json(path, c));
+            meshes.push_back(info_json(path, c, ask ? &would : nullptr));
         } else if (!is_error(c)) {
             progress.clear();
-            std::cout << (printed++ ? "\n" : "") << info_text(path, c);
+            std::cout << (printed++ ? "\n" : "") << info_text(path, c, ask ? &would : nullptr);
             std::cout.flush();
         }
     });
@@ -141,6 +186,7 @@ Command add_info(CLI::App& parent) {
     add_bins_option(*app, o->bins);
     app->add_flag("--json", o->json, "Print one JSON object {\"bins\", \"meshes\": [...]}");
     add_jobs_option(*app, o->jobs);
+    add_repair_options(*app, o->repair);
     return {app, [o] { return run_info(*o); }};
 }
 

@@ -60,11 +60,22 @@ CLI::Option* add_max_tokens_option(CLI::App& app, size_t& max_tokens) {
 unsigned default_jobs() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 void add_repair_options(CLI::App& app, RepairOptions& repair) {
-    app.add_flag("--repair", repair.enabled,
-                 "Remove the fewest faces needed to make a non-manifold mesh usable (never duplicates vertices)");
+    // A flag with an optional value: --repair means --repair=cut.
+    app.add_flag("--repair{cut}", repair.method,
+                 "Repair meshes cleaning rejects: cut (default; cut non-manifold elements, give each cut-off "
+                 "part its own vertices one grid cell away, remove no face) or remove (remove the fewest faces)")
+        ->check(CLI::IsMember({to_string(RepairMethod::cut), to_string(RepairMethod::remove)}));
     app.add_option("--repair-max", repair.max, "Largest share of faces a repair may remove")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
+}
+
+EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair) {
+    o.repair = !repair.method.empty();
+    if (o.repair && !parse_repair_method(repair.method, o.repair_method))
+        throw Failure(kExitUsage, "--repair: unknown method " + repair.method + " (use cut or remove)");
+    o.repair_max = repair.max;
+    return o;
 }
 
 EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens) {

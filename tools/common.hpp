@@ -65,17 +65,14 @@ CLI::Option* add_bins_option(CLI::App& app, uint32_t& bins);
 CLI::Option* add_engine_option(CLI::App& app, std::string& engine);
 CLI::Option* add_jobs_option(CLI::App& app, unsigned& jobs);
 CLI::Option* add_max_tokens_option(CLI::App& app, size_t& max_tokens);
-// --repair and --repair-max, for the commands that encode.
+// --repair[=cut|remove] and --repair-max, for the commands that encode (and info).
 struct RepairOptions {
-    bool enabled = false;
+    std::string method;  // empty: no repair
     double max = 0.05;
 };
 void add_repair_options(CLI::App& app, RepairOptions& repair);
-inline EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair) {
-    o.repair = repair.enabled;
-    o.repair_max = repair.max;
-    return o;
-}
+// `o` with the repair the options ask for (none when method is empty).
+EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair);
 unsigned default_jobs();
 
 // ---- inputs --------------------------------------------------------------------------------------

@@ -24,6 +24,7 @@ struct EncodeOptions {
     Engine engine = Engine::fast;
     size_t max_tokens = 0;  // 0: no limit
     bool repair = false;    // see PrepareOptions::repair
+    RepairMethod repair_method = RepairMethod::cut;
     double repair_max = 0.05;
     // Applied after normalization, before quantization: a data loader can tokenize augmented copies
     // on the fly with random_augmentation(seed, key, variant).

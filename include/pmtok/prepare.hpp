@@ -59,7 +59,11 @@ struct CleanReport {
     size_t opposite_faces = 0;          // faces dropped as a reversed repeat of an earlier face
     size_t unreferenced_vertices = 0;   // vertices dropped because no face uses them
     size_t faces_flipped = 0;           // faces reversed to make orientation consistent
-    size_t faces_removed_by_repair = 0; // with PrepareOptions::repair
+    size_t faces_removed_by_repair = 0; // with PrepareOptions::repair (cut: only by its fallback)
+    size_t vertices_cut = 0;            // cut repair: vertex copies made (one per extra fan or sheet)
+    size_t copies_moved = 0;            // cut repair: copies nudged to a free cell (those still used)
+    size_t copies_moved_far = 0;        // of them, moved farther than one cell (Chebyshev)
+    size_t max_displacement = 0;        // cut repair: the largest move, in grid cells (Chebyshev)
     size_t vertices_out = 0, faces_out = 0;
     size_t components = 0;              // edge-connected components
     size_t boundary_edges = 0;
@@ -86,15 +90,34 @@ struct Augmentation {
 Augmentation random_augmentation(uint64_t seed, uint64_t key, uint32_t variant);
 void augment(Mesh& normalized, const Augmentation& a);
 
+// How PrepareOptions::repair makes usable a mesh that cleaning alone rejects (docs/format.md §2.1).
+enum class RepairMethod {
+    // Removes nothing: cuts the mesh at every non-manifold edge and vertex and along the edges that
+    // make a component non-orientable, giving each cut-off fan its own copy of the vertex, then
+    // nudges each copy to a free grid cell at most kMaxNudge cells away (nearest first, toward its
+    // own faces, never flipping or flattening a face). What cutting leaves invalid is removed by the
+    // `remove` rule; if a copy finds no cell, the `remove` method runs instead. The default.
+    cut,
+    // Removes faces, never duplicates a vertex: on an edge with more than two faces keep one
+    // consistently oriented pair; at a bow-tie vertex keep the largest fan; drop the faces that make
+    // a component non-orientable (what repair did before `cut` existed).
+    remove,
+};
+const char* to_string(RepairMethod method);  // "cut", "remove"
+// The method named by `name`; false (and `method` unchanged) for an unknown name.
+bool parse_repair_method(const std::string& name, RepairMethod& method);
+// The farthest a cut repair moves a copy, in grid cells (Chebyshev distance).
+constexpr int kMaxNudge = 3;
+
 struct PrepareOptions {
     PrepareOptions(uint32_t bins_ = 128) : bins(bins_) {}  // so prepare(mesh, {256}) reads well
     uint32_t bins;
     Augmentation augmentation;  // identity by default
-    // Make meshes usable that cleaning alone rejects by removing faces (never by duplicating
-    // vertices): on an edge with more than two faces keep one consistently oriented pair; at a bow-tie
-    // vertex keep the largest fan; drop the faces that make a component non-orientable. A repair
-    // that removes more than repair_max of the faces is not done (the mesh stays rejected).
+    // Repair meshes that cleaning alone rejects, by repair_method. A repair that removes more than
+    // repair_max of the faces is not done (the mesh stays rejected). A mesh cleaning accepts is
+    // never touched.
     bool repair = false;
+    RepairMethod repair_method = RepairMethod::cut;
     double repair_max = 0.05;
 };
 
@@ -113,7 +136,7 @@ Prepared prepare(const Mesh& mesh, const PrepareOptions& options = {});
 
 // The cleaning and validation steps alone, for a mesh already on the grid. Duplicate positions are
 // merged; the result has unique positions, no unused vertices, and (when accepted) consistently
-// oriented manifold faces. Uses options.repair and options.repair_max only. Throws
+// oriented manifold faces. Uses options.repair, repair_method and repair_max only. Throws
 // pmtok::Error(invalid_argument) when mesh.bins is outside [kMinBins, kMaxBins], a coordinate is
 // not below mesh.bins, or a face index is outside the positions.
 Prepared clean(const QuantizedMesh& mesh, const PrepareOptions& options = {});

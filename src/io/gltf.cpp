@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include "io/formats.hpp"
@@ -565,6 +566,29 @@ private:
 
 }  // namespace
 
+namespace {
+
+// glTF 1.0 has a different schema (objects keyed by id where 2.0 has arrays), which tinygltf reads as
+// an empty scene or fails on; 2.0 requires "asset": {"version": "2.x"}.
+bool is_gltf1_version(const std::string& version) { return version.empty() || version[0] == '1'; }
+
+// For JSON that tinygltf refused: a top-level object without "asset", or with version 1.x.
+bool looks_like_gltf1(std::string_view json) {
+    const nlohmann::json j = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+    if (!j.is_object()) return false;
+    const auto asset = j.find("asset");
+    if (asset == j.end()) return true;
+    if (!asset->is_object()) return false;
+    const auto version = asset->find("version");
+    return version != asset->end() && version->is_string() && is_gltf1_version(version->get<std::string>());
+}
+
+[[noreturn]] void fail_gltf1(const std::string& path) {
+    fail(ErrorKind::unsupported, path, "glTF 1.0 (only glTF 2.0 is read)");
+}
+
+}  // namespace
+
 Mesh read_gltf(const std::string& path, std::string_view data, bool binary, bool in_memory, ReadReport& report) {
     if (data.size() > UINT32_MAX) fail(ErrorKind::unsupported, path, "glTF files of 4 GiB or more are not supported");
     const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
@@ -624,6 +648,8 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, bool
     } catch (const std::exception& e) {
         parse_error(path, std::string("glTF parse failed: ") + e.what());
     }
+    if (!ok && looks_like_gltf1(json)) fail_gltf1(path);
+    if (ok && is_gltf1_version(model.asset.version)) fail_gltf1(path);
     if (!ok) {
         // tinygltf rejects compressed primitives (their accessors have no buffer views) before the
         // extension lists can be looked at: name the extension instead of the symptom.

@@ -14,6 +14,7 @@ void prepare_into(EncodeResult& r, const Mesh& mesh, const EncodeOptions& option
     const auto t = SteadyClock::now();
     PrepareOptions po(options.bins);
     po.repair = options.repair;
+    po.repair_method = options.repair_method;
     po.repair_max = options.repair_max;
     po.augmentation = options.augmentation;
     r.prepared = prepare(mesh, po);

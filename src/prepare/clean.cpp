@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
@@ -20,6 +21,23 @@ const char* to_string(Rejection reason) {
         case Rejection::non_orientable: return "non_orientable";
     }
     return "unknown";
+}
+
+const char* to_string(RepairMethod method) {
+    switch (method) {
+        case RepairMethod::cut: return "cut";
+        case RepairMethod::remove: return "remove";
+    }
+    return "unknown";
+}
+
+bool parse_repair_method(const std::string& name, RepairMethod& method) {
+    for (RepairMethod m : {RepairMethod::cut, RepairMethod::remove})
+        if (name == to_string(m)) {
+            method = m;
+            return true;
+        }
+    return false;
 }
 
 namespace {
@@ -67,8 +85,8 @@ void check_on_grid(const QuantizedMesh& m) {
 
 // Compacts vertices to those `faces` use, then validates and orients. On success the mesh and the
 // report's topology fields are set; otherwise out.detail says why. `out.mesh.positions` holds the
-// merged positions on entry.
-Rejection finish(Prepared& out, std::vector<Triangle> faces) {
+// merged positions on entry (and, after a cut, `copies` used copies of them).
+Rejection finish(Prepared& out, std::vector<Triangle> faces, size_t copies = 0) {
     CleanReport& r = out.report;
     std::vector<GridPoint>& positions = out.mesh.positions;
     std::vector<uint32_t> compact(positions.size(), topology::kNone);
@@ -82,7 +100,7 @@ Rejection finish(Prepared& out, std::vector<Triangle> faces) {
             }
             v = compact[v];
         }
-    r.unreferenced_vertices = r.vertices_in - r.vertices_merged - used.size();
+    r.unreferenced_vertices = r.vertices_in - r.vertices_merged - (used.size() - copies);
     r.vertices_out = used.size();
     r.faces_out = faces.size();
     if (faces.empty()) {
@@ -102,8 +120,60 @@ Rejection finish(Prepared& out, std::vector<Triangle> faces) {
     return Rejection::none;
 }
 
+// Per input vertex, the lowest-numbered input vertex at exactly the same position (`exact`), or
+// itself without positions: two corners with different identities were only merged by quantization.
+std::vector<uint32_t> input_identity(size_t n, const std::vector<Vec3>* exact) {
+    std::vector<uint32_t> id(n);
+    for (uint32_t i = 0; i < n; ++i) id[i] = i;
+    if (!exact) return id;
+    // Bit patterns give a total order even with NaN in an unreferenced vertex; -0 counts as 0.
+    auto key = [&](uint32_t i) {
+        std::array<uint64_t, 3> k;
+        for (int a = 0; a < 3; ++a) {
+            const double x = (*exact)[i][a] == 0 ? 0.0 : (*exact)[i][a];
+            std::memcpy(&k[a], &x, sizeof x);
+        }
+        return k;
+    };
+    std::vector<std::pair<std::array<uint64_t, 3>, uint32_t>> order(n);
+    for (uint32_t i = 0; i < n; ++i) order[i] = {key(i), i};
+    std::sort(order.begin(), order.end());
+    for (size_t i = 0, j; i < n; i = j)
+        for (j = i; j < n && order[j].first == order[i].first; ++j) id[order[j].second] = order[i].second;
+    return id;
+}
+
+// The cut repair of `faces` (over out.mesh.positions); see RepairMethod::cut. On success sets the mesh
+// and the report and returns true; otherwise leaves out.mesh.positions as they were.
+bool repair_by_cutting(Prepared& out, std::vector<Triangle> faces, const std::vector<uint32_t>& source,
+                       const PrepareOptions& options) {
+    CleanReport& r = out.report;
+    const size_t before = faces.size(), merged = out.mesh.positions.size();
+    const topology::CutResult cut = topology::cut(faces, merged, source, out.mesh.positions);
+    // Whatever cutting leaves invalid (e.g. a fan reached around both ends of a split-off edge),
+    // the removal rule fixes; it removes nothing from a valid mesh.
+    const size_t removed = topology::repair(faces, merged + cut.copy_of.size());
+    if (removed > options.repair_max * double(before)) return false;
+    std::vector<GridPoint> positions = out.mesh.positions;
+    for (uint32_t v : cut.copy_of) positions.push_back(positions[v]);
+    const topology::NudgeResult moved = topology::nudge(positions, faces, cut.copy_of, out.mesh.bins, kMaxNudge);
+    if (!moved.ok) return false;
+    positions.swap(out.mesh.positions);
+    if (finish(out, std::move(faces), moved.moved) != Rejection::none) {
+        positions.swap(out.mesh.positions);
+        return false;
+    }
+    r.faces_removed_by_repair = removed;
+    r.vertices_cut = cut.copy_of.size();
+    r.copies_moved = moved.moved;
+    r.copies_moved_far = moved.far;
+    r.max_displacement = moved.max_displacement;
+    return true;
+}
+
 // clean() on input whose bins, grid and indices are known good (prepare() has checked or made them).
-Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options) {
+// `exact` (optional) holds the positions before quantization, for the cut repair's provenance.
+Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options, const std::vector<Vec3>* exact) {
     Prepared out;
     CleanReport& r = out.report;
     r.vertices_in = in.positions.size();
@@ -119,6 +189,9 @@ Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options) {
     size_t referenced = 0;
     std::vector<Triangle> faces;
     faces.reserve(in.faces.size());
+    // The input face behind each face, for the cut repair only (it looks back at the input vertices).
+    const bool track = options.repair && options.repair_method == RepairMethod::cut;
+    std::vector<uint32_t> origin;
     for (const Triangle& f : in.faces) {
         Triangle g;
         for (int c = 0; c < 3; ++c) {
@@ -137,6 +210,7 @@ Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options) {
             continue;
         }
         faces.push_back(g);
+        if (track) origin.push_back(uint32_t(&f - in.faces.data()));
     }
     r.vertices_merged = referenced - positions.size();
 
@@ -162,13 +236,26 @@ Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options) {
         }
         size_t kept = 0;
         for (uint32_t f = 0; f < faces.size(); ++f)
-            if (!drop[f]) faces[kept++] = faces[f];
+            if (!drop[f]) {
+                if (track) origin[kept] = origin[f];
+                faces[kept++] = faces[f];
+            }
         faces.resize(kept);
+        if (track) origin.resize(kept);
     }
 
     // 4-5. Drop unused vertices, validate; with repair, remove faces and validate again.
     std::string detail;
     Rejection why = finish(out, faces);
+    if (why != Rejection::none && track) {
+        const std::vector<uint32_t> identity = input_identity(in.positions.size(), exact);
+        std::vector<uint32_t> source(faces.size() * 3);
+        for (size_t h = 0; h < source.size(); ++h) source[h] = identity[in.faces[origin[h / 3]][h % 3]];
+        detail = out.detail;
+        if (repair_by_cutting(out, faces, source, options)) return out;
+        out.detail = detail;
+    }
+    // The removal method, or the cut's fallback.
     if (why != Rejection::none && options.repair) {
         detail = out.detail;
         const size_t before = faces.size();
@@ -190,7 +277,7 @@ Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options) {
 Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
     check_on_grid(in);
     check_indices(in.faces, in.positions.size());
-    return clean_checked(in, options);
+    return clean_checked(in, options, nullptr);
 }
 
 Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
@@ -230,7 +317,7 @@ Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
     normalize(normalized, b);
     augment(normalized, options.augmentation);
     // quantize() puts every coordinate on the grid, and the indices were checked above.
-    return clean_checked(quantize(normalized, options.bins), options);
+    return clean_checked(quantize(normalized, options.bins), options, &mesh.positions);
 }
 
 Rejection check_oriented_manifold(const QuantizedMesh& mesh, std::string* detail) {
@@ -272,6 +359,10 @@ std::vector<Field> fields(const CleanReport& r) {
             count("unreferenced_vertices", double(r.unreferenced_vertices)),
             count("faces_flipped", double(r.faces_flipped)),
             count("faces_removed_by_repair", double(r.faces_removed_by_repair)),
+            count("vertices_cut", double(r.vertices_cut)),
+            count("copies_moved", double(r.copies_moved)),
+            count("copies_moved_far", double(r.copies_moved_far)),
+            count("max_displacement", double(r.max_displacement)),
             count("vertices_out", double(r.vertices_out)),
             count("faces_out", double(r.faces_out)),
             count("components", double(r.components)),

@@ -2,6 +2,7 @@
 // runs from faces[f][corner] to faces[f][(corner + 1) % 3].
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,6 +45,36 @@ size_t count_boundary_loops(const std::vector<Triangle>& faces, const Adjacency&
 // several fans keep the largest (ties: the one with the lowest face); drop faces whose orientation
 // conflicts with their already-oriented neighbours. Repeats until stable. Returns faces removed.
 size_t repair(std::vector<Triangle>& faces, size_t vertex_count);
+
+// Cutting (PrepareOptions::RepairMethod::cut). `source[h]` identifies the input vertex behind corner h
+// (3 * face + corner): equal sources mean the faces were joined there before quantization. Glues the
+// faces of every edge in pairs (an edge with more faces becomes several sheets), cuts the glues that
+// make a component non-orientable, then gives every fan of a vertex beyond its largest a new vertex
+// (ids from vertex_count on, in order of first use). Faces are rewritten in place; nothing is removed.
+struct CutResult {
+    std::vector<uint32_t> copy_of;  // per new vertex: the vertex it copies
+    size_t edges_cut = 0;           // sheets split off non-manifold edges + glues cut for orientation
+};
+CutResult cut(std::vector<Triangle>& faces, size_t vertex_count, const std::vector<uint32_t>& source,
+              const std::vector<GridPoint>& positions);
+
+// Moves every used copy (the last copy_of.size() positions, each still at its original's position)
+// to a free cell at Chebyshev distance 1..max_distance, the nearest ring first; within a ring, the
+// cell whose direction is closest to that of the copy's own faces minus that of the other faces at
+// its position (ties: the cell that leaves the copy's face planes least, the nearer, the smaller
+// offset). A cell qualifies when it is on the grid, unused, and
+// every face of the copy keeps a normal with positive dot product with its normal before any move
+// (exact integers; a face flat before is unconstrained). Fails when a copy finds no cell.
+struct NudgeResult {
+    bool ok = false;
+    size_t moved = 0, far = 0;    // copies moved; of them, farther than one cell
+    size_t max_displacement = 0;  // Chebyshev, in cells
+    std::string detail;
+};
+NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>& faces,
+                  const std::vector<uint32_t>& copy_of, uint32_t bins, int max_distance);
+// The offsets at Chebyshev distance exactly d, in lexicographic order.
+std::vector<std::array<int, 3>> nudge_offsets(int d);
 
 std::string describe(const GridPoint& p);
 
