@@ -9,6 +9,9 @@
 namespace pmtok::topology {
 namespace {
 
+// Step 4 of cut() repeats at most this often (each round only unglues, so it ends anyway).
+constexpr int kMaxCutRounds = 16;
+
 inline uint32_t tail(const std::vector<Triangle>& f, uint32_t h) { return f[h / 3][h % 3]; }
 inline uint32_t head(const std::vector<Triangle>& f, uint32_t h) { return f[h / 3][(h % 3 + 1) % 3]; }
 inline uint32_t corner_of(const std::vector<Triangle>& f, uint32_t face, uint32_t v) {
@@ -154,38 +157,92 @@ CutResult cut(std::vector<Triangle>& faces, size_t vertex_count, const std::vect
         glued.resize(kept);
     }
 
+    std::vector<uint32_t> partner(n, kNone);
+    for (const auto& [h, o] : glued) partner[h] = o, partner[o] = h;
+
     // 3. Fans: corners at one vertex join across each glued edge. Every group of corners beyond the
     //    largest (ties: the first met) gets its own copy of the vertex.
-    UnionFind fans(n);
-    auto join = [&](uint32_t a, uint32_t b) {
-        const uint32_t ra = fans.find(a), rb = fans.find(b);
-        if (ra != rb) fans.parent[std::max(ra, rb)] = std::min(ra, rb);
-    };
-    for (const auto& [h, o] : glued) {
-        const uint32_t x = tail(faces, h), y = head(faces, h);
-        join(h, corner_of(faces, o / 3, x));
-        join(3 * (h / 3) + (h % 3 + 1) % 3, corner_of(faces, o / 3, y));
-    }
-    std::vector<uint32_t> size(n, 0), best(vertex_count, kNone), vertex_of(n, kNone);
-    std::vector<uint32_t> root(n);
-    for (uint32_t k = 0; k < n; ++k) ++size[root[k] = fans.find(k)];
-    for (uint32_t k = 0; k < n; ++k) {
-        uint32_t& b = best[faces[k / 3][k % 3]];
-        if (b == kNone || size[root[k]] > size[b]) b = root[k];
-    }
-    uint32_t next = uint32_t(vertex_count);
-    for (uint32_t k = 0; k < n; ++k) {
-        uint32_t& v = faces[k / 3][k % 3];
-        uint32_t& id = vertex_of[root[k]];
-        if (id == kNone) {
-            if (root[k] == best[v]) {
-                id = v;
-            } else {
-                id = next++;
-                out.copy_of.push_back(v);
-            }
+    const std::vector<Triangle> input = faces;
+    auto split = [&] {
+        faces = input;
+        out.copy_of.clear();
+        UnionFind fans(n);
+        auto join = [&](uint32_t a, uint32_t b) {
+            const uint32_t ra = fans.find(a), rb = fans.find(b);
+            if (ra != rb) fans.parent[std::max(ra, rb)] = std::min(ra, rb);
+        };
+        for (uint32_t h = 0; h < n; ++h) {
+            const uint32_t o = partner[h];
+            if (o == kNone || o < h) continue;
+            join(h, corner_of(faces, o / 3, tail(faces, h)));
+            join(3 * (h / 3) + (h % 3 + 1) % 3, corner_of(faces, o / 3, head(faces, h)));
         }
-        v = id;
+        std::vector<uint32_t> size(n, 0), best(vertex_count, kNone), vertex_of(n, kNone), root(n);
+        for (uint32_t k = 0; k < n; ++k) ++size[root[k] = fans.find(k)];
+        for (uint32_t k = 0; k < n; ++k) {
+            uint32_t& b = best[faces[k / 3][k % 3]];
+            if (b == kNone || size[root[k]] > size[b]) b = root[k];
+        }
+        uint32_t next = uint32_t(vertex_count);
+        for (uint32_t k = 0; k < n; ++k) {
+            uint32_t& v = faces[k / 3][k % 3];
+            uint32_t& id = vertex_of[root[k]];
+            if (id == kNone) {
+                if (root[k] == best[v]) {
+                    id = v;
+                } else {
+                    id = next++;
+                    out.copy_of.push_back(v);
+                }
+            }
+            v = id;
+        }
+    };
+
+    // 4. A fan can reach round to a face cut off an edge (or unglued for orientation) at both of the
+    //    edge's ends, which then still share it. Such an edge keeps its first glued pair (else its
+    //    first face); every other face there is unglued from its other edge at the edge's lower end,
+    //    which gives it (with its sheet) a vertex of its own there next time. Until nothing changes.
+    for (int round = 0;; ++round) {
+        split();
+        if (round == kMaxCutRounds) break;
+        for (uint32_t h = 0; h < n; ++h) {
+            const uint32_t a = std::min(tail(faces, h), head(faces, h)), b = std::max(tail(faces, h), head(faces, h));
+            keyed[h] = {(uint64_t(a) << 32) | b, h};
+        }
+        std::sort(keyed.begin(), keyed.end());
+        bool changed = false;
+        for (uint32_t i = 0; i < n;) {
+            uint32_t j = i + 1;
+            while (j < n && keyed[j].first == keyed[i].first) ++j;
+            if (j - i == 1 || (j - i == 2 && partner[keyed[i].second] == keyed[i + 1].second)) {
+                i = j;
+                continue;
+            }
+            uint32_t kept = keyed[i].second;
+            for (uint32_t k = i; k < j; ++k) {
+                const uint32_t o = partner[keyed[k].second];
+                if (o != kNone && std::find_if(keyed.begin() + i, keyed.begin() + j,
+                                               [&](const auto& e) { return e.second == o; }) != keyed.begin() + j) {
+                    kept = keyed[k].second;
+                    break;
+                }
+            }
+            const uint32_t low = uint32_t(keyed[i].first >> 32);
+            for (uint32_t k = i; k < j; ++k) {
+                const uint32_t h = keyed[k].second;
+                if (h == kept || h == partner[kept]) continue;
+                // The face's other half-edge at `low`: entering it if h leaves it, else leaving it.
+                const uint32_t spoke = tail(faces, h) == low ? 3 * (h / 3) + (h % 3 + 2) % 3 : 3 * (h / 3) + (h % 3 + 1) % 3;
+                const uint32_t o = partner[spoke];
+                if (o == kNone) continue;
+                partner[spoke] = partner[o] = kNone;
+                ++out.edges_cut;
+                changed = true;
+            }
+            i = j;
+        }
+        if (!changed) break;
     }
     return out;
 }
