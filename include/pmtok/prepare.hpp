@@ -61,7 +61,7 @@ struct CleanReport {
     size_t faces_flipped = 0;           // faces reversed to make orientation consistent
     size_t faces_removed_by_repair = 0; // with PrepareOptions::repair (cut: only by its fallback)
     size_t vertices_cut = 0;            // cut repair: vertex copies made (one per extra fan or sheet)
-    size_t copies_moved = 0;            // cut repair: copies nudged to a free cell (those still used)
+    size_t copies_moved = 0;            // cut repair: vertices nudged to a free cell (a copy, or its original)
     size_t copies_moved_far = 0;        // of them, moved farther than one cell (Chebyshev)
     size_t max_displacement = 0;        // cut repair: the largest move, in grid cells (Chebyshev)
     size_t vertices_out = 0, faces_out = 0;
@@ -95,8 +95,10 @@ enum class RepairMethod {
     // Removes nothing: cuts the mesh at every non-manifold edge and vertex and along the edges that
     // make a component non-orientable, giving each cut-off fan its own copy of the vertex, then
     // nudges each copy to a free grid cell at most kMaxNudge cells away (nearest first, toward its
-    // own faces, never flipping or flattening a face). What cutting leaves invalid is removed by the
-    // `remove` rule; if a copy finds no cell, the `remove` method runs instead. The default.
+    // own faces, never flipping or flattening a face; if it cannot, its original moves instead).
+    // The faces of a copy that neither can separate are removed and the mesh cut again (at most
+    // kMaxCutAttempts times); what cutting leaves invalid is removed by the `remove` rule; if that
+    // does not give a valid mesh, the `remove` method runs instead. The default.
     cut,
     // Removes faces, never duplicates a vertex: on an edge with more than two faces keep one
     // consistently oriented pair; at a bow-tie vertex keep the largest fan; drop the faces that make
@@ -108,6 +110,8 @@ const char* to_string(RepairMethod method);  // "cut", "remove"
 bool parse_repair_method(const std::string& name, RepairMethod& method);
 // The farthest a cut repair moves a copy, in grid cells (Chebyshev distance).
 constexpr int kMaxNudge = 3;
+// How often a cut repair drops the faces of copies that cannot move and cuts again.
+constexpr int kMaxCutAttempts = 4;
 
 struct PrepareOptions {
     PrepareOptions(uint32_t bins_ = 128) : bins(bins_) {}  // so prepare(mesh, {256}) reads well

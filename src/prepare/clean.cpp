@@ -144,31 +144,63 @@ std::vector<uint32_t> input_identity(size_t n, const std::vector<Vec3>* exact) {
 }
 
 // The cut repair of `faces` (over out.mesh.positions); see RepairMethod::cut. On success sets the mesh
-// and the report and returns true; otherwise leaves out.mesh.positions as they were.
-bool repair_by_cutting(Prepared& out, std::vector<Triangle> faces, const std::vector<uint32_t>& source,
-                       const PrepareOptions& options) {
+// and the report and returns true; otherwise leaves out.mesh.positions as they were and says why in
+// `why_not`.
+bool repair_by_cutting(Prepared& out, std::vector<Triangle> faces, std::vector<uint32_t> source,
+                       const PrepareOptions& options, std::string& why_not) {
     CleanReport& r = out.report;
     const size_t before = faces.size(), merged = out.mesh.positions.size();
-    const topology::CutResult cut = topology::cut(faces, merged, source, out.mesh.positions);
-    // Whatever cutting leaves invalid (e.g. a fan reached around both ends of a split-off edge),
-    // the removal rule fixes; it removes nothing from a valid mesh.
-    const size_t removed = topology::repair(faces, merged + cut.copy_of.size());
-    if (removed > options.repair_max * double(before)) return false;
-    std::vector<GridPoint> positions = out.mesh.positions;
-    for (uint32_t v : cut.copy_of) positions.push_back(positions[v]);
-    const topology::NudgeResult moved = topology::nudge(positions, faces, cut.copy_of, out.mesh.bins, kMaxNudge);
-    if (!moved.ok) return false;
-    positions.swap(out.mesh.positions);
-    if (finish(out, std::move(faces), moved.moved) != Rejection::none) {
+    size_t dropped = 0;  // faces of copies that could not be separated
+    for (int attempt = 0;; ++attempt) {
+        std::vector<Triangle> cut_faces = faces;
+        const topology::CutResult cut = topology::cut(cut_faces, merged, source, out.mesh.positions);
+        // Whatever cutting leaves invalid (it should not), the removal rule fixes; it removes nothing
+        // from a valid mesh.
+        const size_t removed = topology::repair(cut_faces, merged + cut.copy_of.size());
+        if (dropped + removed > options.repair_max * double(before)) {
+            why_not = "cutting leaves " + std::to_string(dropped + removed) + " faces to remove";
+            return false;
+        }
+        std::vector<GridPoint> positions = out.mesh.positions;
+        for (uint32_t v : cut.copy_of) positions.push_back(positions[v]);
+        const topology::NudgeResult moved = topology::nudge(positions, cut_faces, cut.copy_of, out.mesh.bins, kMaxNudge);
+        if (!moved.ok) {
+            // Drop the faces of the copies that cannot move and cut again. Face f of the cut mesh is
+            // face f of `faces` as long as the removal rule removed nothing.
+            if (removed > 0 || attempt == kMaxCutAttempts) {
+                why_not = moved.detail;
+                return false;
+            }
+            std::vector<uint8_t> drop(faces.size(), 0);
+            for (uint32_t f = 0; f < cut_faces.size(); ++f)
+                for (uint32_t v : cut_faces[f])
+                    if (std::binary_search(moved.stuck.begin(), moved.stuck.end(), v)) drop[f] = 1;
+            size_t kept = 0;
+            for (size_t f = 0; f < faces.size(); ++f) {
+                if (drop[f]) {
+                    ++dropped;
+                    continue;
+                }
+                for (int c = 0; c < 3; ++c) source[3 * kept + c] = source[3 * f + c];
+                faces[kept++] = faces[f];
+            }
+            faces.resize(kept);
+            source.resize(3 * kept);
+            continue;
+        }
         positions.swap(out.mesh.positions);
-        return false;
+        if (finish(out, std::move(cut_faces), moved.moved) != Rejection::none) {
+            positions.swap(out.mesh.positions);
+            why_not = out.detail;
+            return false;
+        }
+        r.faces_removed_by_repair = dropped + removed;
+        r.vertices_cut = cut.copy_of.size();
+        r.copies_moved = moved.moved;
+        r.copies_moved_far = moved.far;
+        r.max_displacement = moved.max_displacement;
+        return true;
     }
-    r.faces_removed_by_repair = removed;
-    r.vertices_cut = cut.copy_of.size();
-    r.copies_moved = moved.moved;
-    r.copies_moved_far = moved.far;
-    r.max_displacement = moved.max_displacement;
-    return true;
 }
 
 // clean() on input whose bins, grid and indices are known good (prepare() has checked or made them).
@@ -244,16 +276,18 @@ Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options, c
         if (track) origin.resize(kept);
     }
 
-    // 4-5. Drop unused vertices, validate; with repair, remove faces and validate again.
-    std::string detail;
+    // 4-5. Drop unused vertices, validate; with repair, cut or remove faces and validate again.
+    std::string detail, cut_failed;
     Rejection why = finish(out, faces);
     if (why != Rejection::none && track) {
         const std::vector<uint32_t> identity = input_identity(in.positions.size(), exact);
         std::vector<uint32_t> source(faces.size() * 3);
         for (size_t h = 0; h < source.size(); ++h) source[h] = identity[in.faces[origin[h / 3]][h % 3]];
         detail = out.detail;
-        if (repair_by_cutting(out, faces, source, options)) return out;
+        std::string why_not;
+        if (repair_by_cutting(out, faces, source, options, why_not)) return out;
         out.detail = detail;
+        cut_failed = "cut: " + why_not + "; ";
     }
     // The removal method, or the cut's fallback.
     if (why != Rejection::none && options.repair) {
@@ -264,7 +298,7 @@ Prepared clean_checked(const QuantizedMesh& in, const PrepareOptions& options, c
             r.faces_removed_by_repair = removed;
             why = finish(out, faces);
         } else {
-            out.detail = detail + " (repair would remove " + std::to_string(removed) + " of " +
+            out.detail = detail + " (" + cut_failed + "repair would remove " + std::to_string(removed) + " of " +
                          std::to_string(before) + " faces)";
         }
     }

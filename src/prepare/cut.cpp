@@ -260,31 +260,28 @@ NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>
                   const std::vector<uint32_t>& copy_of, uint32_t bins, int max_distance) {
     NudgeResult out;
     const size_t nv = positions.size(), first_copy = nv - copy_of.size();
-    std::vector<std::vector<uint32_t>> incident(copy_of.size());
-    std::vector<uint8_t> used(nv, 0);
+    std::vector<std::vector<uint32_t>> incident(nv);
     // Per vertex, the sum over its faces of (other corner - vertex): where its faces lie.
     std::vector<V3> toward(nv, V3{0, 0, 0});
-    std::vector<I64> count(nv, 0);  // faces per vertex
     for (uint32_t f = 0; f < faces.size(); ++f)
         for (int c = 0; c < 3; ++c) {
             const uint32_t v = faces[f][c];
-            used[v] = 1;
-            ++count[v];
-            if (v >= first_copy) incident[v - first_copy].push_back(f);
+            incident[v].push_back(f);
             for (int k = 1; k < 3; ++k)
                 for (int i = 0; i < 3; ++i)
                     toward[v][i] += I64(positions[faces[f][(c + k) % 3]][i]) - I64(positions[v][i]);
         }
-    // Per original, the same over it and all its copies, so each copy can move away from the rest.
+    // Per original, the same over it and all its copies, so each can move away from the rest.
     std::vector<V3> group(toward.begin(), toward.begin() + long(first_copy));
-    std::vector<I64> group_count(count.begin(), count.begin() + long(first_copy));
+    std::vector<I64> group_count(first_copy);
+    for (size_t v = 0; v < first_copy; ++v) group_count[v] = I64(incident[v].size());
     for (size_t k = 0; k < copy_of.size(); ++k) {
         for (int i = 0; i < 3; ++i) group[copy_of[k]][i] += toward[first_copy + k][i];
-        group_count[copy_of[k]] += count[first_copy + k];
+        group_count[copy_of[k]] += I64(incident[first_copy + k].size());
     }
     FlatMap64<uint32_t> taken(nv);
     for (uint32_t v = 0; v < first_copy; ++v)
-        if (used[v]) taken.insert(pack(positions[v]), v);
+        if (!incident[v].empty()) taken.insert(pack(positions[v]), v);
     const std::vector<GridPoint> start = positions;  // normals are judged against these
     std::vector<std::vector<std::array<int, 3>>> rings(size_t(max_distance) + 1);
     for (int d = 1; d <= max_distance; ++d) rings[size_t(d)] = nudge_offsets(d);
@@ -292,26 +289,26 @@ NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>
     struct Candidate {
         std::array<int, 3> o;
         I64 s;      // offset . direction
-        I128 tilt;  // sum over the copy's faces of (offset . normal)^2: leaving their planes
+        I128 tilt;  // sum over the vertex's faces of (offset . normal)^2: leaving their planes
         I64 len;    // |offset|^2
     };
     std::vector<Candidate> cand;
-    for (uint32_t v = uint32_t(first_copy); v < nv; ++v) {
-        if (!used[v]) continue;
-        const std::vector<uint32_t>& around = incident[v - first_copy];
+    std::vector<V3> normals;
+    // Moves v (at its original's position, which stays taken) to the best qualifying cell at
+    // distance d.
+    auto place = [&](uint32_t v, uint32_t original, int d) {
+        const std::vector<uint32_t>& around = incident[v];
         const GridPoint p = positions[v];
-        // Toward the copy's own faces and away from those of the other vertices at p: the mean
-        // direction of the one minus that of the other (scaled by both face counts, to stay exact).
+        // Toward v's own faces and away from those of the other vertices at p: the mean direction of
+        // the one minus that of the other (scaled by both face counts, to stay exact).
         const V3& own = toward[v];
-        const I64 n_own = count[v], n_rest = group_count[copy_of[v - first_copy]] - n_own;
+        const I64 n_own = I64(around.size()), n_rest = group_count[original] - n_own;
         V3 dir = own;
         if (n_rest > 0)
-            for (int i = 0; i < 3; ++i)
-                dir[i] = own[i] * n_rest - (group[copy_of[v - first_copy]][i] - own[i]) * n_own;
-        std::vector<V3> normals;
+            for (int i = 0; i < 3; ++i) dir[i] = own[i] * n_rest - (group[original][i] - own[i]) * n_own;
+        normals.clear();
         for (uint32_t f : around) normals.push_back(normal(start[faces[f][0]], start[faces[f][1]], start[faces[f][2]]));
-        bool placed = false;
-        for (int d = 1; d <= max_distance && !placed; ++d) {
+        {
             cand.clear();
             for (const auto& o : rings[size_t(d)]) {
                 const V3 ov{o[0], o[1], o[2]};
@@ -357,18 +354,25 @@ NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>
                 ++out.moved;
                 if (d > 1) ++out.far;
                 out.max_displacement = std::max(out.max_displacement, size_t(d));
-                placed = true;
-                break;
+                return true;
             }
         }
-        if (!placed) {
-            out.ok = false;
-            out.detail = "no free grid cell within " + std::to_string(max_distance) + " of " + describe(p) +
-                         " keeps the faces of its copy oriented";
-            return out;
-        }
+        return false;
+    };
+    for (uint32_t v = uint32_t(first_copy); v < nv; ++v) {
+        if (incident[v].empty()) continue;
+        const uint32_t o = copy_of[v - first_copy];
+        // A copy that cannot move may stay if its original (not moved yet) can move instead, at the
+        // same distance.
+        bool placed = false;
+        for (int d = 1; d <= max_distance && !placed; ++d)
+            placed = place(v, o, d) || (!incident[o].empty() && positions[o] == start[o] && place(o, o, d));
+        if (!placed) out.stuck.push_back(v);
     }
-    out.ok = true;
+    out.ok = out.stuck.empty();
+    if (!out.ok)
+        out.detail = std::to_string(out.stuck.size()) + " copies (the first at " + describe(start[out.stuck[0]]) +
+                     ") find no free grid cell within " + std::to_string(max_distance) + " that keeps their faces oriented";
     return out;
 }
 

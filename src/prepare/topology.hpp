@@ -62,13 +62,16 @@ CutResult cut(std::vector<Triangle>& faces, size_t vertex_count, const std::vect
 // to a free cell at Chebyshev distance 1..max_distance, the nearest ring first; within a ring, the
 // cell whose direction is closest to that of the copy's own faces minus that of the other faces at
 // its position (ties: the cell that leaves the copy's face planes least, the nearer, the smaller
-// offset). A cell qualifies when it is on the grid, unused, and
-// every face of the copy keeps a normal with positive dot product with its normal before any move
-// (exact integers; a face flat before is unconstrained). Fails when a copy finds no cell.
+// offset). A cell qualifies when it is on the grid, unused, and every face of the moving vertex keeps
+// a normal with positive dot product with its normal before any move (exact integers; a face flat
+// before is unconstrained). A copy that finds no cell at a distance stays if its original (not
+// moved yet) finds one there by the same rule, before either tries farther; when neither can, the
+// copy is listed in `stuck`.
 struct NudgeResult {
-    bool ok = false;
-    size_t moved = 0, far = 0;    // copies moved; of them, farther than one cell
+    bool ok = false;              // nothing stuck
+    size_t moved = 0, far = 0;    // vertices moved; of them, farther than one cell
     size_t max_displacement = 0;  // Chebyshev, in cells
+    std::vector<uint32_t> stuck;  // copies that could not be separated
     std::string detail;
 };
 NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>& faces,
