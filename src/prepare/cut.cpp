@@ -359,16 +359,21 @@ NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>
         }
         return false;
     };
-    for (uint32_t v = uint32_t(first_copy); v < nv; ++v) {
-        if (incident[v].empty()) continue;
-        const uint32_t o = copy_of[v - first_copy];
-        // A copy that cannot move may stay if its original (not moved yet) can move instead, at the
-        // same distance.
-        bool placed = false;
-        for (int d = 1; d <= max_distance && !placed; ++d)
-            placed = place(v, o, d) || (!incident[o].empty() && positions[o] == start[o] && place(o, o, d));
-        if (!placed) out.stuck.push_back(v);
+    // Ring by ring, so that no copy takes a farther cell before every copy had its chance nearer.
+    // A copy that cannot move may stay if its original (not moved yet) can move instead.
+    std::vector<uint32_t> waiting;
+    for (uint32_t v = uint32_t(first_copy); v < nv; ++v)
+        if (!incident[v].empty()) waiting.push_back(v);
+    for (int d = 1; d <= max_distance && !waiting.empty(); ++d) {
+        size_t left = 0;
+        for (uint32_t v : waiting) {
+            const uint32_t o = copy_of[v - first_copy];
+            if (!place(v, o, d) && !(!incident[o].empty() && positions[o] == start[o] && place(o, o, d)))
+                waiting[left++] = v;
+        }
+        waiting.resize(left);
     }
+    out.stuck = waiting;
     out.ok = out.stuck.empty();
     if (!out.ok)
         out.detail = std::to_string(out.stuck.size()) + " copies (the first at " + describe(start[out.stuck[0]]) +

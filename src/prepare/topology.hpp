@@ -59,7 +59,8 @@ CutResult cut(std::vector<Triangle>& faces, size_t vertex_count, const std::vect
               const std::vector<GridPoint>& positions);
 
 // Moves every used copy (the last copy_of.size() positions, each still at its original's position)
-// to a free cell at Chebyshev distance 1..max_distance, the nearest ring first; within a ring, the
+// to a free cell at Chebyshev distance 1..max_distance: first every copy, in order, at distance 1,
+// then those left at distance 2, and so on; within a ring, the
 // cell whose direction is closest to that of the copy's own faces minus that of the other faces at
 // its position (ties: the cell that leaves the copy's face planes least, the nearer, the smaller
 // offset). A cell qualifies when it is on the grid, unused, and every face of the moving vertex keeps
