@@ -408,6 +408,46 @@ TEST(Cli, InfoReportsEveryFile) {
     EXPECT_TRUE(std::regex_search(r.out, std::regex("euler characteristic +2\n"))) << r.out;
 }
 
+// --repair is the cut method; --repair=remove the removal method; info shows what repair would do.
+TEST(Cli, RepairMethods) {
+    TempDir dir;
+    write_obj(dir.file("nm.obj"), non_manifold());  // three faces on one edge
+    CliRun r = pmtok_run(dir, "info nm.obj --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json would = parse_json(r.out)["meshes"][0]["with_repair"];
+    EXPECT_EQ(would["method"], "cut");
+    EXPECT_EQ(would["accepted"], true);
+    EXPECT_EQ(would["vertices_cut"], 2);
+    EXPECT_EQ(would["copies_moved"], 2);
+    EXPECT_EQ(would["max_displacement"], 1);
+    EXPECT_EQ(would["faces_removed"], 0);
+    EXPECT_EQ(would["faces_out"], 3);
+
+    r = pmtok_run(dir, "info nm.obj --repair --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    json mesh = parse_json(r.out)["meshes"][0];
+    EXPECT_EQ(mesh["status"], "accepted");
+    EXPECT_FALSE(mesh.contains("with_repair"));
+    EXPECT_EQ(mesh["clean_report"]["vertices_cut"], 2);
+    EXPECT_EQ(mesh["clean_report"]["faces_out"], 3);
+    r = pmtok_run(dir, "info nm.obj --repair=remove --repair-max 0.5 --json");
+    mesh = parse_json(r.out)["meshes"][0];
+    EXPECT_EQ(mesh["clean_report"]["vertices_cut"], 0);
+    EXPECT_EQ(mesh["clean_report"]["faces_removed_by_repair"], 1);
+    r = pmtok_run(dir, "info nm.obj");
+    EXPECT_NE(r.out.find("with --repair           accepted: 2 vertices cut"), std::string::npos) << r.out;
+
+    ASSERT_EQ(pmtok_run(dir, "encode nm.obj --repair -o cut.json").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "encode nm.obj --repair=cut -o cut2.json").code, 0);
+    EXPECT_EQ(slurp(dir.file("cut.json")), slurp(dir.file("cut2.json")));
+    EXPECT_EQ(pmtok_run(dir, "encode nm.obj --repair=remove -o rm.json").code, 3);  // 1 of 3 faces > 5%
+    ASSERT_EQ(pmtok_run(dir, "encode nm.obj --repair=remove --repair-max 0.5 -o rm.json").code, 0);
+    EXPECT_NE(slurp(dir.file("cut.json")), slurp(dir.file("rm.json")));
+    r = pmtok_run(dir, "encode nm.obj --repair=glue -o x.json");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("glue"), std::string::npos) << r.err;
+}
+
 TEST(Cli, LodWritesIncreasingLevels) {
     TempDir dir;
     CliRun r = pmtok_run(dir, "lod " + quote(kBunny) + " -o out/levels --levels 4");
