@@ -55,17 +55,14 @@ I128 dot(const V3& a, const V3& b) { return I128(a[0]) * b[0] + I128(a[1]) * b[1
 V3 normal(const GridPoint& a, const GridPoint& b, const GridPoint& c) { return cross(sub(b, a), sub(c, a)); }
 
 // How flat two faces on edge a-b continue each other: the cosine between their apexes seen
-// perpendicular to the edge (-1: one plane, opposite sides). A preference only, so doubles suffice.
+// perpendicular to the edge (-1: one plane, opposite sides), i.e. between the normals e x u and e x w.
+// The integer parts are exact and the rest is one product, one square root and one division, so the
+// value is the same on every IEEE machine whatever the compiler contracts.
 double fold_cosine(const GridPoint& a, const GridPoint& b, const GridPoint& p, const GridPoint& q) {
-    const V3 e = sub(b, a), u = sub(p, a), w = sub(q, a);
-    const double ee = double(dot(e, e));
-    double pu[3], pw[3];
-    const double ue = double(dot(u, e)) / ee, we = double(dot(w, e)) / ee;
-    for (int i = 0; i < 3; ++i) pu[i] = double(u[i]) - ue * double(e[i]), pw[i] = double(w[i]) - we * double(e[i]);
-    const double nu = std::sqrt(pu[0] * pu[0] + pu[1] * pu[1] + pu[2] * pu[2]);
-    const double nw = std::sqrt(pw[0] * pw[0] + pw[1] * pw[1] + pw[2] * pw[2]);
-    if (nu == 0 || nw == 0) return 0;
-    return (pu[0] * pw[0] + pu[1] * pw[1] + pu[2] * pw[2]) / (nu * nw);
+    const V3 e = sub(b, a), n1 = cross(e, sub(p, a)), n2 = cross(e, sub(q, a));
+    const I128 d1 = dot(n1, n1), d2 = dot(n2, n2);
+    if (d1 == 0 || d2 == 0) return 0;
+    return double(dot(n1, n2)) / std::sqrt(double(d1) * double(d2));
 }
 
 }  // namespace
