@@ -36,14 +36,19 @@ Json repair_json(const std::string& method, const Prepared& p) {
     return j;
 }
 
+// "2 copies moved (largest move 1 cell, 0 farther than 1 cell)"
+std::string moves_text(const CleanReport& r) {
+    return std::to_string(r.copies_moved) + " copies moved (largest move " + std::to_string(r.max_displacement) +
+           (r.max_displacement == 1 ? " cell, " : " cells, ") + std::to_string(r.copies_moved_far) +
+           " farther than 1 cell)";
+}
+
 std::string repair_text(const Prepared& p) {
     const CleanReport& r = p.report;
     if (!p.accepted())
         return "still rejected: " + std::string(to_string(p.rejection)) + (p.detail.empty() ? "" : " (" + p.detail + ")");
-    return "accepted: " + std::to_string(r.vertices_cut) + " vertices cut, " + std::to_string(r.copies_moved) +
-           " copies moved (at most " + std::to_string(r.max_displacement) + " cells, " +
-           std::to_string(r.copies_moved_far) + " farther than 1), " + std::to_string(r.faces_removed_by_repair) +
-           " faces removed";
+    return "accepted: " + std::to_string(r.vertices_cut) + " vertices cut, " + moves_text(r) + ", " +
+           std::to_string(r.faces_removed_by_repair) + " faces removed";
 }
 
 // pmtok info reads and prepares; anything but an error outcome has a CleanReport.
@@ -120,8 +125,7 @@ std::string info_text(const std::string& path, const CheckedEncode& checked, con
     if (c.faces_removed_by_repair) row("faces removed by repair", std::to_string(c.faces_removed_by_repair));
     if (c.vertices_cut) {
         row("vertices cut", std::to_string(c.vertices_cut));
-        row("copies moved", std::to_string(c.copies_moved) + " (at most " + std::to_string(c.max_displacement) +
-                                " cells, " + std::to_string(c.copies_moved_far) + " farther than 1)");
+        row("copies moved", moves_text(c));
     }
     if (prepared.accepted()) {  // the topology is only computed in full for an accepted mesh
         row("components", std::to_string(c.components));
