@@ -274,3 +274,46 @@ TEST(CutRepair, MethodNames) {
     EXPECT_STREQ(to_string(RepairMethod::cut), "cut");
     EXPECT_EQ(PrepareOptions().repair_method, RepairMethod::cut);
 }
+
+// Random soups on a small grid (fixed seed): whatever the cut repair accepts is an oriented manifold
+// with unique positions that round-trips exactly, every face that cleaning kept is either in the
+// result or counted as removed, and no copy moved farther than the bound.
+TEST(CutRepair, RandomSoupsGiveValidMeshesOrReasons) {
+    uint64_t state = 12345;
+    auto next = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return uint32_t(state >> 33);
+    };
+    size_t repaired = 0, lossless = 0;
+    for (int round = 0; round < 400; ++round) {
+        QuantizedMesh m;
+        m.bins = 8 + next() % 24;
+        const uint32_t nv = 6 + next() % 30, nf = 4 + next() % 60;
+        for (uint32_t v = 0; v < nv; ++v)
+            m.positions.push_back({uint16_t(next() % m.bins), uint16_t(next() % m.bins), uint16_t(next() % m.bins)});
+        for (uint32_t f = 0; f < nf; ++f) m.faces.push_back({next() % nv, next() % nv, next() % nv});
+        const Prepared plain = clean(m);
+        const Prepared p = clean(m, cut_repair(m.bins));
+        if (plain.accepted()) {
+            EXPECT_EQ(p.mesh.faces, plain.mesh.faces);
+            EXPECT_EQ(p.mesh.positions, plain.mesh.positions);
+            continue;
+        }
+        if (!p.accepted()) {
+            EXPECT_FALSE(p.detail.empty());
+            continue;
+        }
+        ++repaired;
+        const CleanReport& r = p.report;
+        ASSERT_EQ(check_oriented_manifold(p.mesh), Rejection::none) << "round " << round;
+        EXPECT_EQ(r.faces_out + r.faces_removed_by_repair,
+                  r.faces_in - r.degenerate_faces - r.duplicate_faces - r.opposite_faces);
+        EXPECT_LE(r.max_displacement, size_t(kMaxNudge));
+        lossless += r.faces_removed_by_repair == 0;
+        const Vocabulary vocab = Vocabulary::reference(p.mesh.bins);
+        const VerifyResult v = verify_roundtrip(serialize(simplify(p.mesh), vocab), vocab, p.mesh);
+        EXPECT_TRUE(v.exact) << "round " << round << ": " << v.problem;
+    }
+    std::cout << "random soups: " << repaired << " repaired by cutting, " << lossless << " without losing a face\n";
+    EXPECT_GT(repaired, 100u);
+}
