@@ -40,13 +40,13 @@ class EncodeResult:
     def progressive(self) -> ProgressiveMesh: ...
 
 def encode(vertices: ArrayLike, faces: ArrayLike, *, bins: int = 128, engine: str = "fast",
-           max_tokens: Optional[int] = None, repair: bool = False, repair_max: float = 0.05,
+           max_tokens: Optional[int] = None, repair: Union[bool, str] = False, repair_max: float = 0.05,
            augmentation: Optional[Augmentation] = None) -> EncodeResult: ...
 def encode_file(path: str, *, bins: int = 128, engine: str = "fast", max_tokens: Optional[int] = None,
-                repair: bool = False, repair_max: float = 0.05,
+                repair: Union[bool, str] = False, repair_max: float = 0.05,
                 augmentation: Optional[Augmentation] = None) -> EncodeResult: ...
 def encode_bytes(data: bytes, format: str, *, bins: int = 128, engine: str = "fast",
-                 max_tokens: Optional[int] = None, repair: bool = False, repair_max: float = 0.05,
+                 max_tokens: Optional[int] = None, repair: Union[bool, str] = False, repair_max: float = 0.05,
                  augmentation: Optional[Augmentation] = None, name: str = "<memory>") -> EncodeResult: ...
 
 class ProgressiveMesh:
@@ -115,7 +115,7 @@ class BatchDecoder:
 
 def expand_inputs(args: Iterable[str]) -> list: ...
 def build_dataset(inputs: Sequence[str], out: str, *, bins: int = 128, engine: str = "fast", max_faces: int = 0,
-                  max_tokens: int = 0, shard_size: int = 1000, variants: int = 1, seed: int = 0, repair: bool = False,
+                  max_tokens: int = 0, shard_size: int = 1000, variants: int = 1, seed: int = 0, repair: Union[bool, str] = False,
                   repair_max: float = 0.05, verify: bool = False, jobs: int = 1,
                   progress: Optional[Callable[[int, int], None]] = None) -> dict: ...
 def read_token_file(path: str, bins: int = 128) -> Tuple[Tokens, dict]: ...

@@ -25,18 +25,29 @@ struct PyEncodeResult {
     std::string engine;
 };
 
+// repair=False/None (off), True (the default method, cut), or a method name ("cut", "remove").
+void set_repair(bool& on, RepairMethod& method, const py::object& repair) {
+    if (repair.is_none() || py::isinstance<py::bool_>(repair)) {
+        on = !repair.is_none() && repair.cast<bool>();
+        return;
+    }
+    if (!py::isinstance<py::str>(repair) || !parse_repair_method(repair.cast<std::string>(), method))
+        throw py::value_error("repair: expected True, False, 'cut' or 'remove', got " + std::string(py::repr(repair)));
+    on = true;
+}
+
 Augmentation to_augmentation(const py::object& a) {
     if (a.is_none()) return {};
     return a.cast<Augmentation>();
 }
 
-EncodeOptions encode_options(uint32_t bins, const std::string& engine, const py::object& max_tokens, bool repair,
-                             double repair_max, const py::object& augmentation) {
+EncodeOptions encode_options(uint32_t bins, const std::string& engine, const py::object& max_tokens,
+                             const py::object& repair, double repair_max, const py::object& augmentation) {
     EncodeOptions o;
     o.bins = bins;
     o.engine = engine_from_string(engine);
     o.max_tokens = max_tokens.is_none() ? 0 : max_tokens.cast<size_t>();
-    o.repair = repair;
+    set_repair(o.repair, o.repair_method, repair);
     o.repair_max = repair_max;
     o.augmentation = to_augmentation(augmentation);
     return o;
@@ -209,8 +220,10 @@ Encodes a triangle mesh as a progressive-mesh token sequence.
 optionally augmented, quantized to ``bins`` cells per axis, cleaned (merged, degenerate and repeated
 faces dropped) and checked to be an oriented manifold, then collapsed by ``engine`` ("fast" or
 "cgal") to M0 and serialized. ``max_tokens`` keeps M0 and the longest prefix of whole vsplits that
-fits. ``repair`` removes the fewest faces (at most ``repair_max`` of them) that make a non-manifold
-mesh usable. The GIL is released while encoding.
+fits. ``repair`` makes a non-manifold mesh usable: True or "cut" cuts it apart at its non-manifold
+edges and vertices and moves each copy of a position to a free cell nearby (no face is lost, when it
+works); "remove" removes the fewest faces; either removes at most ``repair_max`` of the faces
+(docs/format.md 2.1; ``report`` says what was done). The GIL is released while encoding.
 
 Returns an EncodeResult. Raises MeshRejected (with ``reason`` and ``detail``) for a mesh that cannot
 be used, ValueError/TypeError for arrays of the wrong shape or dtype, InvalidArgumentError for bad
@@ -219,7 +232,7 @@ options or face indices out of range.)doc";
     m.def(
         "encode",
         [](const py::handle& vertices, const py::handle& faces, uint32_t bins, const std::string& engine,
-           const py::object& max_tokens, bool repair, double repair_max, const py::object& augmentation) {
+           const py::object& max_tokens, const py::object& repair, double repair_max, const py::object& augmentation) {
             const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
             Mesh mesh{to_positions(vertices), to_triangles(faces)};
             EncodeResult r;
@@ -235,7 +248,7 @@ options or face indices out of range.)doc";
 
     m.def(
         "encode_file",
-        [](const std::string& path, uint32_t bins, const std::string& engine, const py::object& max_tokens, bool repair,
+        [](const std::string& path, uint32_t bins, const std::string& engine, const py::object& max_tokens, const py::object& repair,
            double repair_max, const py::object& augmentation) {
             const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
             EncodeResult r;
@@ -253,7 +266,7 @@ options or face indices out of range.)doc";
     m.def(
         "encode_bytes",
         [](const py::bytes& data, const std::string& format, uint32_t bins, const std::string& engine,
-           const py::object& max_tokens, bool repair, double repair_max, const py::object& augmentation,
+           const py::object& max_tokens, const py::object& repair, double repair_max, const py::object& augmentation,
            const std::string& name) {
             const MeshFormat f = format_argument(format);
             const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);

@@ -90,10 +90,16 @@ def test_a_rejected_mesh_raises_with_reason_and_detail():
         pmtok.encode_file(str(DATA / "teapot.obj"))
     assert e.value.reason == "non_manifold_vertex" and "fan" in e.value.detail
     assert isinstance(e.value, ValueError)
-    # With repair it is accepted, and still exact.
-    r = pmtok.encode_file(str(DATA / "teapot.obj"), repair=True)
-    assert r.report["faces_removed_by_repair"] > 0
-    assert pmtok.verify(r.tokens, (r.grid_vertices, r.faces))["exact"]
+    # With repair it is accepted, and still exact: cut apart (the default) or with faces removed.
+    cut = pmtok.encode_file(str(DATA / "teapot.obj"), repair=True)
+    assert cut.report["vertices_cut"] > 0 and cut.report["faces_removed_by_repair"] == 0
+    assert np.array_equal(cut.tokens, pmtok.encode_file(str(DATA / "teapot.obj"), repair="cut").tokens)
+    removed = pmtok.encode_file(str(DATA / "teapot.obj"), repair="remove")
+    assert removed.report["faces_removed_by_repair"] > 0 and removed.report["vertices_cut"] == 0
+    for r in (cut, removed):
+        assert pmtok.verify(r.tokens, (r.grid_vertices, r.faces))["exact"]
+    with pytest.raises(ValueError, match="repair: expected"):
+        pmtok.encode_file(str(DATA / "teapot.obj"), repair="glue")
 
 
 def test_max_tokens_truncates_at_a_vsplit_and_too_small_is_a_rejection():
