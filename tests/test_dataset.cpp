@@ -125,6 +125,62 @@ TEST_F(Dataset, SameBytesWhateverTheThreadCount) {
     EXPECT_EQ(files(root / "one"), files(root / "two"));
 }
 
+// What a scheduler does (pmtok.dask): the steps of build_dataset, shards in any order, one twice.
+TEST_F(Dataset, ShardByShardInAnyOrderGivesTheBytesOfOneRun) {
+    DatasetOptions o = options();
+    o.variants = 2;
+    build_dataset(inputs, (root / "one").string(), o);
+    const std::vector<DatasetShard> shards = dataset_shards(inputs, o);
+    ASSERT_EQ(shards.size(), 5u);  // 14 units, 3 per shard
+    for (size_t j = 0; j < shards.size(); ++j) {
+        EXPECT_EQ(shards[j].index, j);
+        ASSERT_EQ(shards[j].units.size(), j + 1 < shards.size() ? 3u : 2u);
+        for (size_t k = 0; k < shards[j].units.size(); ++k) {
+            const size_t unit = j * 3 + k;
+            EXPECT_EQ(shards[j].units[k].input, inputs[unit / 2]);
+            EXPECT_EQ(shards[j].units[k].variant, unit % 2);
+        }
+    }
+    const std::string steps = (root / "steps").string();
+    open_dataset(inputs, steps, o);
+    size_t ok = 0;
+    for (size_t j = shards.size(); j-- > 0;) {
+        const DatasetSummary s = build_dataset_shard(steps, shards[j], o);
+        EXPECT_EQ(s.units, shards[j].units.size());
+        EXPECT_EQ(s.shards, 1u);
+        EXPECT_EQ(s.shards_reused, 0u);
+        ok += s.status.count("ok") ? s.status.at("ok") : 0;
+    }
+    const DatasetSummary again = build_dataset_shard(steps, shards[1], o);
+    EXPECT_EQ(again.shards_reused, 1u);
+    EXPECT_EQ(again.units, 3u);
+    const DatasetSummary all = finish_dataset(inputs, steps, o, 1.5, 1);
+    EXPECT_EQ(all.units, 14u);
+    EXPECT_EQ(all.shards, 5u);
+    EXPECT_EQ(all.status.at("ok"), ok);
+    EXPECT_EQ(files(root / "one"), files(steps));
+    EXPECT_EQ(Json::parse(slurp(root / "steps" / "summary.json"))["timing"]["shards_reused"], 1);
+    // A directory made step by step resumes as one made by build_dataset.
+    EXPECT_EQ(build_dataset(inputs, steps, o).shards_reused, 5u);
+    EXPECT_EQ(files(root / "one"), files(steps));
+}
+
+TEST_F(Dataset, FinishingBeforeEveryShardIsCompleteNamesTheMissingPart) {
+    const DatasetOptions o = options();
+    const std::string out = (root / "partial").string();
+    open_dataset(inputs, out, o);
+    const std::vector<DatasetShard> shards = dataset_shards(inputs, o);
+    build_dataset_shard(out, shards[0], o);
+    build_dataset_shard(out, shards[2], o);
+    pmtok::testing::expect_error([&] { finish_dataset(inputs, out, o, 0, 0); }, ErrorKind::io,
+                                 "manifest-00001.jsonl: missing");
+    EXPECT_FALSE(fs::exists(root / "partial" / "manifest.jsonl"));
+    DatasetOptions bad = o;
+    bad.shard_size = 0;
+    EXPECT_THROW(dataset_shards(inputs, bad), Error);
+    EXPECT_THROW(open_dataset(inputs, out, bad), Error);
+}
+
 TEST_F(Dataset, SlicesCoverTheInputsExactlyOnce) {
     std::multiset<std::string> seen;
     for (uint32_t k = 0; k < 3; ++k) {

@@ -49,7 +49,50 @@ struct DatasetSummary {
     bool interrupted = false;                // stop_after_shards took effect
 };
 
-// Writes into out_dir (created if missing): tokens-NNNNN.npy, offsets-NNNNN.npy, manifest-NNNNN.jsonl
+// ---- the steps of build_dataset, for running its shards elsewhere (docs/distributed.md) -----------
+// build_dataset is open_dataset, build_dataset_shard for every shard in order, then finish_dataset.
+// A scheduler may run the shards on any machine sharing out_dir, in any order, and run one twice
+// or twice at once: a shard's files are written under temporary names and renamed, and are the
+// same bytes whoever writes them.
+
+// One work unit: an input path and its augmented variant (0: the original mesh).
+struct DatasetUnit {
+    std::string input;
+    uint32_t variant = 0;
+};
+
+// Shard `index` holds the slice's units index*M ... index*M + M - 1 (M = shard_size), in input
+// order, then variant order; its files are tokens-NNNNN.npy, offsets-NNNNN.npy, manifest-NNNNN.jsonl.
+struct DatasetShard {
+    size_t index = 0;
+    std::vector<DatasetUnit> units;
+};
+
+// The slice's units cut into shards. Throws pmtok::Error(invalid_argument) for invalid options.
+std::vector<DatasetShard> dataset_shards(const std::vector<std::string>& inputs, const DatasetOptions& options);
+
+// Before any shard: creates out_dir, checks that its run.json describes this run (inputs, options,
+// pmtok version) or writes it, then removes temporary leftovers of a killed run. Throws
+// pmtok::Error(io) when out_dir cannot be written, and pmtok::Error(invalid_argument) for invalid
+// options or when out_dir holds a run with other inputs or options.
+void open_dataset(const std::vector<std::string>& inputs, const std::string& out_dir, const DatasetOptions& options);
+
+// Encodes the shard's units on options.jobs threads and writes its tokens, offsets and manifest part
+// (the part last: with it present the shard is complete), or reuses them when a complete shard is
+// there already. Returns the shard's counts (shards = 1, shards_reused = 1 when reused, seconds:
+// this call's wall time). `progress` counts the shard's own units. Throws pmtok::Error(io) when a
+// file cannot be written or a reused part cannot be read.
+DatasetSummary build_dataset_shard(const std::string& out_dir, const DatasetShard& shard, const DatasetOptions& options,
+                                   const std::function<void(const DatasetProgress&)>& progress = {});
+
+// After every shard is complete: concatenates the manifest parts into manifest.jsonl and writes
+// vocab.json and summary.json, whose timing block records `seconds` and `shards_reused` (the only
+// numbers that differ between runs). Returns the counts of the whole run. Throws pmtok::Error(io)
+// naming a missing or damaged manifest part.
+DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
+                              const DatasetOptions& options, double seconds, size_t shards_reused);
+
+// The whole job on this machine. Writes into out_dir (created if missing): tokens-NNNNN.npy, offsets-NNNNN.npy, manifest-NNNNN.jsonl
 // per shard, then manifest.jsonl, vocab.json, summary.json. Shards already complete from an earlier
 // run with the same inputs and options are reused. Throws pmtok::Error(io) when out_dir cannot be
 // written, and pmtok::Error(invalid_argument) when out_dir holds a run with other inputs or options.

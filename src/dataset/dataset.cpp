@@ -60,11 +60,6 @@ std::string shard_name(const char* kind, size_t shard, const char* ext) {
     return buf;
 }
 
-struct Unit {
-    size_t input;
-    uint32_t variant;
-};
-
 struct UnitResult {
     Json line;  // the manifest line, without shard and index
     std::vector<Token> tokens;
@@ -145,6 +140,7 @@ Json run_identity(const std::vector<std::string>& inputs, const DatasetOptions& 
 }
 
 void count(DatasetSummary& s, const Json& line) {
+    ++s.units;
     const std::string status = line["status"];
     ++s.status[status];
     if (status != "ok") {
@@ -157,19 +153,65 @@ void count(DatasetSummary& s, const Json& line) {
     s.truncated += line["truncated"].get<bool>();
 }
 
-}  // namespace
-
-DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
-                             const DatasetOptions& o, const std::function<void(const DatasetProgress&)>& progress) {
+void check_options(const DatasetOptions& o) {
     if (o.slices == 0 || o.slice >= o.slices)
         throw Error(ErrorKind::invalid_argument, "slice " + std::to_string(o.slice) + "/" + std::to_string(o.slices) +
                                                      ": need 0 <= K < N");
     if (o.shard_size == 0) throw Error(ErrorKind::invalid_argument, "shard size must be positive");
     if (o.variants == 0) throw Error(ErrorKind::invalid_argument, "variants must be at least 1");
-    const Vocabulary vocab = Vocabulary::reference(o.bins);
-    const auto start = SteadyClock::now();
-    auto elapsed = [&] { return seconds_since(start); };
+}
 
+size_t count_of(const std::map<std::string, size_t>& counts, const char* key) {
+    const auto it = counts.find(key);
+    return it == counts.end() ? 0 : it->second;
+}
+
+// Adds a shard's counts to the run's.
+void add(DatasetSummary& run, const DatasetSummary& shard) {
+    run.units += shard.units;
+    for (const auto& [k, n] : shard.status) run.status[k] += n;
+    for (const auto& [k, n] : shard.reasons) run.reasons[k] += n;
+    run.shards += shard.shards;
+    run.shards_reused += shard.shards_reused;
+    run.sequences += shard.sequences;
+    run.tokens += shard.tokens;
+    run.faces += shard.faces;
+    run.truncated += shard.truncated;
+}
+
+size_t slice_units(size_t inputs, const DatasetOptions& o) {
+    return (inputs + o.slices - 1 - o.slice) / o.slices * o.variants;
+}
+
+size_t shard_count(size_t inputs, const DatasetOptions& o) { return (slice_units(inputs, o) + o.shard_size - 1) / o.shard_size; }
+
+std::string shard_path(const std::string& out_dir, const char* kind, size_t shard, const char* ext) {
+    return (fs::path(out_dir) / shard_name(kind, shard, ext)).string();
+}
+
+// A shard's manifest part, counted into `s` line by line.
+void count_part(DatasetSummary& s, const std::string& part, const std::string& part_path) {
+    std::istringstream lines(part);
+    for (std::string line; std::getline(lines, line);) count(s, parse_stored(line, part_path, "manifest part"));
+}
+
+}  // namespace
+
+std::vector<DatasetShard> dataset_shards(const std::vector<std::string>& inputs, const DatasetOptions& o) {
+    check_options(o);
+    std::vector<DatasetShard> shards(shard_count(inputs.size(), o));
+    size_t unit = 0;
+    for (size_t i = o.slice; i < inputs.size(); i += o.slices)
+        for (uint32_t v = 0; v < o.variants; ++v, ++unit) {
+            DatasetShard& shard = shards[unit / o.shard_size];
+            shard.index = unit / o.shard_size;
+            shard.units.push_back({inputs[i], v});
+        }
+    return shards;
+}
+
+void open_dataset(const std::vector<std::string>& inputs, const std::string& out_dir, const DatasetOptions& o) {
+    check_options(o);
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (!fs::is_directory(out_dir)) io_error(out_dir, "cannot create the output directory");
@@ -188,85 +230,83 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
     // belong to a live one).
     for (const auto& entry : fs::directory_iterator(out_dir))
         if (is_temporary_name(entry.path().filename().string())) fs::remove(entry.path(), ec);
+}
 
-    std::vector<Unit> units;
-    for (size_t i = o.slice; i < inputs.size(); i += o.slices)
-        for (uint32_t v = 0; v < o.variants; ++v) units.push_back({i, v});
+DatasetSummary build_dataset_shard(const std::string& out_dir, const DatasetShard& shard, const DatasetOptions& o,
+                                   const std::function<void(const DatasetProgress&)>& progress) {
+    const auto start = SteadyClock::now();
+    const std::string tokens_path = shard_path(out_dir, "tokens", shard.index, "npy");
+    const std::string offsets_path = shard_path(out_dir, "offsets", shard.index, "npy");
+    const std::string part_path = shard_path(out_dir, "manifest", shard.index, "jsonl");
     DatasetSummary summary;
-    summary.units = units.size();
-    const size_t shards = (units.size() + o.shard_size - 1) / o.shard_size;
-    DatasetProgress prog;
-    prog.total = units.size();
-    std::mutex mutex;
-    std::string manifest;
-    size_t written = 0;
-
-    for (size_t shard = 0; shard < shards; ++shard) {
-        const fs::path dir(out_dir);
-        const std::string tokens_path = (dir / shard_name("tokens", shard, "npy")).string();
-        const std::string offsets_path = (dir / shard_name("offsets", shard, "npy")).string();
-        const std::string part_path = (dir / shard_name("manifest", shard, "jsonl")).string();
-        const size_t first = shard * o.shard_size, last = std::min(units.size(), first + o.shard_size);
-        std::string part;
-        if (fs::exists(part_path) && fs::exists(tokens_path) && fs::exists(offsets_path)) {
-            // The manifest part is written last: with it present the shard is complete.
-            part = read_text(part_path);
-            ++summary.shards_reused;
-            std::istringstream lines(part);
-            for (std::string line; std::getline(lines, line);) {
-                const Json j = parse_stored(line, part_path, "manifest part");
-                count(summary, j);
-                ++prog.done;
-                prog.rejected += j["status"] == "rejected";
-                prog.errors += j["status"] == "error";
-            }
-        } else {
-            // An exception from a unit or from `progress` stops every worker and is rethrown once joined.
-            std::vector<UnitResult> results = parallel_map<UnitResult>(last - first, o.jobs, [&](size_t i) {
-                const Unit& unit = units[first + i];
-                UnitResult r = process(inputs[unit.input], unit.variant, o);
-                std::lock_guard<std::mutex> lock(mutex);  // progress as units finish, in any order
-                ++prog.done;
-                prog.rejected += r.line["status"] == "rejected";
-                prog.errors += r.line["status"] == "error";
-                prog.seconds = elapsed();
-                if (progress) progress(prog);
-                return r;
-            });
-
-            std::vector<uint16_t> tokens;
-            std::vector<uint64_t> offsets{0};
-            for (UnitResult& r : results) {
-                if (r.ok) {
-                    r.line["shard"] = shard;
-                    r.line["index"] = offsets.size() - 1;
-                    tokens.insert(tokens.end(), r.tokens.begin(), r.tokens.end());
-                    offsets.push_back(tokens.size());
-                } else {
-                    r.line["shard"] = nullptr;
-                    r.line["index"] = nullptr;
-                }
-                count(summary, r.line);
-                part += json_line(r.line);
-            }
-            write_file_atomically(tokens_path, npy_bytes_u16(tokens));
-            write_file_atomically(offsets_path, npy_bytes_u64(offsets));
-            write_file_atomically(part_path, part);
-            ++written;
-        }
-        manifest += part;
-        ++summary.shards;
-        if (o.stop_after_shards && written >= o.stop_after_shards && shard + 1 < shards) {
-            summary.interrupted = true;
-            summary.seconds = elapsed();
-            return summary;
-        }
+    summary.shards = 1;
+    if (fs::exists(part_path) && fs::exists(tokens_path) && fs::exists(offsets_path)) {
+        // The manifest part is written last: with it present the shard is complete.
+        count_part(summary, read_text(part_path), part_path);
+        summary.shards_reused = 1;
+        summary.seconds = seconds_since(start);
+        return summary;
     }
+    DatasetProgress prog;
+    prog.total = shard.units.size();
+    std::mutex mutex;
+    // An exception from a unit or from `progress` stops every worker and is rethrown once joined.
+    std::vector<UnitResult> results = parallel_map<UnitResult>(shard.units.size(), o.jobs, [&](size_t i) {
+        UnitResult r = process(shard.units[i].input, shard.units[i].variant, o);
+        std::lock_guard<std::mutex> lock(mutex);  // progress as units finish, in any order
+        ++prog.done;
+        prog.rejected += r.line["status"] == "rejected";
+        prog.errors += r.line["status"] == "error";
+        prog.seconds = seconds_since(start);
+        if (progress) progress(prog);
+        return r;
+    });
 
-    summary.seconds = elapsed();
+    std::vector<uint16_t> tokens;
+    std::vector<uint64_t> offsets{0};
+    std::string part;
+    for (UnitResult& r : results) {
+        if (r.ok) {
+            r.line["shard"] = shard.index;
+            r.line["index"] = offsets.size() - 1;
+            tokens.insert(tokens.end(), r.tokens.begin(), r.tokens.end());
+            offsets.push_back(tokens.size());
+        } else {
+            r.line["shard"] = nullptr;
+            r.line["index"] = nullptr;
+        }
+        count(summary, r.line);
+        part += json_line(r.line);
+    }
+    write_file_atomically(tokens_path, npy_bytes_u16(tokens));
+    write_file_atomically(offsets_path, npy_bytes_u64(offsets));
+    write_file_atomically(part_path, part);
+    summary.seconds = seconds_since(start);
+    return summary;
+}
+
+DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
+                              const DatasetOptions& o, double seconds, size_t shards_reused) {
+    check_options(o);
+    DatasetSummary summary;
+    summary.shards = shard_count(inputs.size(), o);
+    summary.shards_reused = shards_reused;
+    summary.seconds = seconds;
+    std::string manifest;
+    for (size_t shard = 0; shard < summary.shards; ++shard) {
+        const std::string part_path = shard_path(out_dir, "manifest", shard, "jsonl");
+        if (!fs::exists(part_path)) io_error(part_path, "missing: the shard is not complete");
+        const std::string part = read_text(part_path);
+        count_part(summary, part, part_path);
+        manifest += part;
+    }
+    if (summary.units != slice_units(inputs.size(), o))
+        io_error(out_dir, "the manifest parts hold " + std::to_string(summary.units) + " units, not " +
+                              std::to_string(slice_units(inputs.size(), o)));
+
     const fs::path dir(out_dir);
     write_file_atomically((dir / "manifest.jsonl").string(), manifest);
-    write_file_atomically((dir / "vocab.json").string(), Json::parse(vocab.to_json()).dump(2) + "\n");
+    write_file_atomically((dir / "vocab.json").string(), Json::parse(Vocabulary::reference(o.bins).to_json()).dump(2) + "\n");
     Json s;
     s["format"] = "pmtok.dataset.summary";
     s["units"] = summary.units;
@@ -284,6 +324,43 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
                    {"shards_reused", summary.shards_reused}};
     write_file_atomically((dir / "summary.json").string(), s.dump(2) + "\n");
     return summary;
+}
+
+DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
+                             const DatasetOptions& o, const std::function<void(const DatasetProgress&)>& progress) {
+    const auto start = SteadyClock::now();
+    open_dataset(inputs, out_dir, o);
+    const std::vector<DatasetShard> shards = dataset_shards(inputs, o);
+    DatasetSummary done;  // the shards so far
+    DatasetProgress before;
+    before.total = slice_units(inputs.size(), o);
+    size_t written = 0;
+    for (const DatasetShard& shard : shards) {
+        std::function<void(const DatasetProgress&)> report;
+        if (progress)
+            report = [&](const DatasetProgress& p) {
+                DatasetProgress all = p;
+                all.done += before.done;
+                all.total = before.total;
+                all.rejected += before.rejected;
+                all.errors += before.errors;
+                all.seconds = seconds_since(start);
+                progress(all);
+            };
+        const DatasetSummary s = build_dataset_shard(out_dir, shard, o, report);
+        add(done, s);
+        before.done = done.units;
+        before.rejected = count_of(done.status, "rejected");
+        before.errors = count_of(done.status, "error");
+        written += 1 - s.shards_reused;
+        if (o.stop_after_shards && written >= o.stop_after_shards && shard.index + 1 < shards.size()) {
+            done.units = before.total;
+            done.interrupted = true;
+            done.seconds = seconds_since(start);
+            return done;
+        }
+    }
+    return finish_dataset(inputs, out_dir, o, seconds_since(start), done.shards_reused);
 }
 
 }  // namespace pmtok
