@@ -154,7 +154,9 @@ TEST_F(Dataset, ShardByShardInAnyOrderGivesTheBytesOfOneRun) {
     const DatasetSummary again = build_dataset_shard(steps, shards[1], o);
     EXPECT_EQ(again.shards_reused, 1u);
     EXPECT_EQ(again.units, 3u);
+    std::ofstream(root / "steps" / "tokens-00002.npy.tmp-4242-7") << "a worker killed while writing";
     const DatasetSummary all = finish_dataset(inputs, steps, o, 1.5, 1);
+    EXPECT_FALSE(fs::exists(root / "steps" / "tokens-00002.npy.tmp-4242-7"));
     EXPECT_EQ(all.units, 14u);
     EXPECT_EQ(all.shards, 5u);
     EXPECT_EQ(all.status.at("ok"), ok);

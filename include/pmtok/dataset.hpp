@@ -85,8 +85,8 @@ void open_dataset(const std::vector<std::string>& inputs, const std::string& out
 DatasetSummary build_dataset_shard(const std::string& out_dir, const DatasetShard& shard, const DatasetOptions& options,
                                    const std::function<void(const DatasetProgress&)>& progress = {});
 
-// After every shard is complete: concatenates the manifest parts into manifest.jsonl and writes
-// vocab.json and summary.json, whose timing block records `seconds` and `shards_reused` (the only
+// After every shard is complete: removes the temporary files of writers killed during the run,
+// concatenates the manifest parts into manifest.jsonl and writes vocab.json and summary.json, whose timing block records `seconds` and `shards_reused` (the only
 // numbers that differ between runs). Returns the counts of the whole run. Throws pmtok::Error(io)
 // naming a missing or damaged manifest part.
 DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,

@@ -7,7 +7,8 @@ at a coarser level of detail::
     <bos> M0 (9 tokens per face) <sep> vsplit (s l r t: 12 tokens, 10 at a border) ... <eos>
 
 Numpy in, numpy out; the GIL is released while the C++ library works, so threads encode in
-parallel. ``pmtok.torch`` (guided sampling, datasets) needs PyTorch; ``import pmtok`` does not.
+parallel. ``pmtok.torch`` (guided sampling, datasets) needs PyTorch, ``pmtok.dask`` (distributed
+dataset builds) dask.distributed; ``import pmtok`` needs neither.
 
 Quick tour::
 
@@ -23,18 +24,23 @@ from . import errors
 from ._pmtok import (
     Augmentation,
     BatchDecoder,
+    DatasetOptions,
     Decoder,
     EncodeResult,
     ProgressiveMesh,
     __version__,
     build_dataset,
+    build_dataset_shard,
     content_hash,
+    dataset_shards,
     decode,
     dequantize,
     encode,
     encode_bytes,
     encode_file,
     expand_inputs,
+    finish_dataset,
+    open_dataset,
     random_augmentation,
     read_mesh,
     read_mesh_bytes,
@@ -81,4 +87,6 @@ __all__ = [
     "truncate_tokens", "verify", "vocabulary", "write_mesh", "write_token_file", "errors", "PmtokError", "ReadError",
     "ParseError", "UnsupportedError", "InvalidArgumentError", "InvalidSequenceError", "MeshRejected",
     "PAD", "BOS", "EOS", "SEP", "NIL", "COORD_OFFSET",
+    # build_dataset in steps, for a scheduler (pmtok.dask)
+    "DatasetOptions", "dataset_shards", "open_dataset", "build_dataset_shard", "finish_dataset",
 ]

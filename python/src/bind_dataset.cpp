@@ -28,6 +28,24 @@ py::dict summary_dict(const DatasetSummary& s) {
     return d;
 }
 
+DatasetOptions dataset_options(uint32_t bins, const std::string& engine, size_t max_faces, size_t max_tokens,
+                               size_t shard_size, uint32_t variants, uint64_t seed, bool repair, double repair_max,
+                               bool verify, unsigned jobs) {
+    DatasetOptions o;
+    o.bins = bins;
+    o.engine = engine_from_string(engine);
+    o.max_faces = max_faces;
+    o.max_tokens = max_tokens;
+    o.shard_size = shard_size;
+    o.variants = variants;
+    o.seed = seed;
+    o.repair = repair;
+    o.repair_max = repair_max;
+    o.verify = verify;
+    o.jobs = jobs;
+    return o;
+}
+
 }  // namespace
 
 void bind_dataset(py::module_& m) {
@@ -44,24 +62,48 @@ Expands mesh arguments exactly as the pmtok commands do: a directory becomes its
 is taken as a mesh path. An unreadable list or directory stays in the list, so that encoding it
 reports the error.)doc");
 
+    py::class_<DatasetOptions>(m, "DatasetOptions", R"doc(
+Every option of a dataset build that the shard-level functions need (docs/dataset.md); picklable,
+so a scheduler can send it to workers. ``variants`` is `pmtok dataset --augment`; ``jobs`` is the
+threads one shard uses.)doc")
+        .def(py::init(&dataset_options), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
+             py::arg("max_faces") = 0, py::arg("max_tokens") = 0, py::arg("shard_size") = 1000, py::arg("variants") = 1,
+             py::arg("seed") = 0, py::arg("repair") = false, py::arg("repair_max") = 0.05, py::arg("verify") = false,
+             py::arg("jobs") = 1)
+        .def_readwrite("bins", &DatasetOptions::bins)
+        .def_property(
+            "engine", [](const DatasetOptions& o) { return std::string(to_string(o.engine)); },
+            [](DatasetOptions& o, const std::string& name) { o.engine = engine_from_string(name); })
+        .def_readwrite("max_faces", &DatasetOptions::max_faces)
+        .def_readwrite("max_tokens", &DatasetOptions::max_tokens)
+        .def_readwrite("shard_size", &DatasetOptions::shard_size)
+        .def_readwrite("variants", &DatasetOptions::variants)
+        .def_readwrite("seed", &DatasetOptions::seed)
+        .def_readwrite("repair", &DatasetOptions::repair)
+        .def_readwrite("repair_max", &DatasetOptions::repair_max)
+        .def_readwrite("verify", &DatasetOptions::verify)
+        .def_readwrite("jobs", &DatasetOptions::jobs)
+        .def(py::pickle(
+            [](const DatasetOptions& o) {
+                return py::make_tuple(o.bins, std::string(to_string(o.engine)), o.max_faces, o.max_tokens, o.shard_size,
+                                      o.variants, o.seed, o.repair, o.repair_max, o.verify, o.jobs);
+            },
+            [](const py::tuple& t) {
+                if (t.size() != 11) throw py::value_error("DatasetOptions: unexpected pickled state");
+                return dataset_options(t[0].cast<uint32_t>(), t[1].cast<std::string>(), t[2].cast<size_t>(),
+                                       t[3].cast<size_t>(), t[4].cast<size_t>(), t[5].cast<uint32_t>(),
+                                       t[6].cast<uint64_t>(), t[7].cast<bool>(), t[8].cast<double>(), t[9].cast<bool>(),
+                                       t[10].cast<unsigned>());
+            }));
+
     m.def(
         "build_dataset",
         [](const std::vector<std::string>& inputs, const std::string& out, uint32_t bins, const std::string& engine,
            size_t max_faces, size_t max_tokens, size_t shard_size, uint32_t variants, uint64_t seed, bool repair,
            double repair_max, bool verify, unsigned jobs,
            const std::function<void(size_t, size_t)>& progress) {
-            DatasetOptions o;
-            o.bins = bins;
-            o.engine = engine_from_string(engine);
-            o.max_faces = max_faces;
-            o.max_tokens = max_tokens;
-            o.shard_size = shard_size;
-            o.variants = variants;
-            o.seed = seed;
-            o.repair = repair;
-            o.repair_max = repair_max;
-            o.verify = verify;
-            o.jobs = jobs;
+            const DatasetOptions o = dataset_options(bins, engine, max_faces, max_tokens, shard_size, variants, seed,
+                                                     repair, repair_max, verify, jobs);
             std::function<void(const DatasetProgress&)> report;
             if (progress)
                 report = [&](const DatasetProgress& p) {
@@ -81,7 +123,76 @@ reports the error.)doc");
         py::arg("jobs") = 1, py::arg("progress") = nullptr, R"doc(
 What `pmtok dataset` does (docs/dataset.md): tokenizes every (input, variant) into NumPy shards with a
 manifest in ``out``; the same bytes whatever ``jobs`` is, and a rerun resumes. ``inputs`` are mesh
-paths (see expand_inputs). ``progress(done, total)`` is called as units finish. Returns the summary.)doc");
+paths (see expand_inputs). ``progress(done, total)`` is called as units finish. Returns the summary.
+The same job in steps, for a scheduler (pmtok.dask): open_dataset, build_dataset_shard for every
+shard of dataset_shards, finish_dataset.)doc");
+
+    m.def(
+        "dataset_shards",
+        [](const std::vector<std::string>& inputs, const DatasetOptions& options) {
+            std::vector<DatasetShard> shards;
+            {
+                py::gil_scoped_release release;
+                shards = dataset_shards(inputs, options);
+            }
+            py::list out;
+            for (const DatasetShard& shard : shards) {
+                py::list units;
+                for (const DatasetUnit& u : shard.units) units.append(py::make_tuple(u.input, u.variant));
+                out.append(py::make_tuple(shard.index, units));
+            }
+            return out;
+        },
+        py::arg("inputs"), py::arg("options"), R"doc(
+The build's units cut into shards: a list of ``(index, units)``, ``units`` a list of
+``(input, variant)``; shard j holds units j*M ... j*M+M-1 (M = options.shard_size).)doc");
+
+    m.def(
+        "open_dataset",
+        [](const std::vector<std::string>& inputs, const std::string& out, const DatasetOptions& options) {
+            py::gil_scoped_release release;
+            open_dataset(inputs, out, options);
+        },
+        py::arg("inputs"), py::arg("out"), py::arg("options"), R"doc(
+Before any shard: creates ``out``, checks its run.json against this run (or writes it) and removes a
+killed run's temporary files. Raises InvalidArgumentError when ``out`` holds another run.)doc");
+
+    m.def(
+        "build_dataset_shard",
+        [](const std::string& out, size_t index, const std::vector<std::pair<std::string, uint32_t>>& units,
+           const DatasetOptions& options) {
+            DatasetShard shard;
+            shard.index = index;
+            for (const auto& [input, variant] : units) shard.units.push_back({input, variant});
+            DatasetSummary s;
+            {
+                py::gil_scoped_release release;
+                s = build_dataset_shard(out, shard, options);
+            }
+            return summary_dict(s);
+        },
+        py::arg("out"), py::arg("index"), py::arg("units"), py::arg("options"), R"doc(
+Writes shard ``index`` of ``units`` (from dataset_shards) into ``out``, each file under a temporary
+name then renamed, or reuses it when complete; the same bytes however often and wherever it runs.
+A mesh that fails is an error line in the manifest, not an exception. Returns the shard's summary
+(``shards_reused`` 1 when reused, ``seconds`` its wall time).)doc");
+
+    m.def(
+        "finish_dataset",
+        [](const std::vector<std::string>& inputs, const std::string& out, const DatasetOptions& options,
+           double seconds, size_t shards_reused) {
+            DatasetSummary s;
+            {
+                py::gil_scoped_release release;
+                s = finish_dataset(inputs, out, options, seconds, shards_reused);
+            }
+            return summary_dict(s);
+        },
+        py::arg("inputs"), py::arg("out"), py::arg("options"), py::kw_only(), py::arg("seconds") = 0.0,
+        py::arg("shards_reused") = 0, R"doc(
+After every shard is complete: writes manifest.jsonl, vocab.json and summary.json (its timing block
+from ``seconds`` and ``shards_reused``) and returns the run's summary. Raises ReadError naming a
+missing manifest part.)doc");
 
     m.def(
         "read_token_file",

@@ -189,6 +189,13 @@ std::string shard_path(const std::string& out_dir, const char* kind, size_t shar
     return (fs::path(out_dir) / shard_name(kind, shard, ext)).string();
 }
 
+// The temporary files of writers that were killed.
+void remove_temporaries(const std::string& out_dir) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(out_dir))
+        if (is_temporary_name(entry.path().filename().string())) fs::remove(entry.path(), ec);
+}
+
 // A shard's manifest part, counted into `s` line by line.
 void count_part(DatasetSummary& s, const std::string& part, const std::string& part_path) {
     std::istringstream lines(part);
@@ -228,8 +235,7 @@ void open_dataset(const std::vector<std::string>& inputs, const std::string& out
     }
     // Leftovers of a killed run of this very job (a refused run above must not touch them: they may
     // belong to a live one).
-    for (const auto& entry : fs::directory_iterator(out_dir))
-        if (is_temporary_name(entry.path().filename().string())) fs::remove(entry.path(), ec);
+    remove_temporaries(out_dir);
 }
 
 DatasetSummary build_dataset_shard(const std::string& out_dir, const DatasetShard& shard, const DatasetOptions& o,
@@ -304,6 +310,8 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
         io_error(out_dir, "the manifest parts hold " + std::to_string(summary.units) + " units, not " +
                               std::to_string(slice_units(inputs.size(), o)));
 
+    // A worker killed while writing a shard that another then completed leaves its temporary behind.
+    remove_temporaries(out_dir);
     const fs::path dir(out_dir);
     write_file_atomically((dir / "manifest.jsonl").string(), manifest);
     write_file_atomically((dir / "vocab.json").string(), Json::parse(Vocabulary::reference(o.bins).to_json()).dump(2) + "\n");

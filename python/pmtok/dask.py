@@ -1,0 +1,239 @@
+"""Distributed dataset builds on Dask: the bytes of ``pmtok dataset``, from any number of workers.
+
+One task per output shard: shard ``j`` holds units ``j*M ... j*M+M-1`` of the unit list, which the
+client computes once (``pmtok.dataset_shards``). A task writes its shard's files under temporary
+names and renames them (``pmtok.build_dataset_shard``), so a retried or duplicated task writes the
+same bytes again; the client writes ``manifest.jsonl``, ``vocab.json`` and ``summary.json`` at the
+end (``pmtok.finish_dataset``). Workers must see the output directory, and the inputs, at the same
+paths as the client. See docs/distributed.md.
+
+Command: ``python3 -m pmtok.dask INPUTS... --out DIR [--scheduler ADDRESS|local:N]``.
+
+Needs dask.distributed (Debian: python3-distributed); ``import pmtok`` does not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import os
+import sys
+import time
+import uuid
+from typing import Callable, Iterable, Iterator, List, Optional, Sequence, Tuple, Union
+
+import distributed
+
+from . import _pmtok
+from .errors import InvalidArgumentError, PmtokError
+
+__all__ = ["build_dataset", "ShardFailedError", "Progress", "main"]
+
+
+class ShardFailedError(RuntimeError):
+    """A shard's task failed on every try (an output that cannot be written, workers killed while
+    running it): the run stops. ``shard`` is its index, ``inputs`` its distinct input paths."""
+
+    def __init__(self, shard: int, inputs: List[str], cause: BaseException):
+        self.shard, self.inputs, self.cause = shard, inputs, cause
+        shown = ", ".join(inputs[:10]) + (f" and {len(inputs) - 10} more" if len(inputs) > 10 else "")
+        super().__init__(f"shard {shard} failed on every try ({type(cause).__name__}: {cause}); its inputs: {shown}")
+
+
+class Progress:
+    """Where a run is, passed to a ``progress`` callable after each shard completes."""
+
+    def __init__(self, shards_total: int, units_total: int):
+        self.shards_total, self.units_total = shards_total, units_total
+        self.shards_done = self.shards_reused = self.units_done = self.units_built = 0
+        self.started = time.monotonic()
+
+    @property
+    def seconds(self) -> float:
+        return time.monotonic() - self.started
+
+    @property
+    def units_per_second(self) -> float:
+        """Units encoded (not reused) per second of this run."""
+        return self.units_built / self.seconds if self.seconds > 0 else 0.0
+
+    @property
+    def eta_seconds(self) -> Optional[float]:
+        rate = self.units_per_second
+        return (self.units_total - self.units_done) / rate if rate > 0 else None
+
+    def line(self) -> str:
+        eta = self.eta_seconds
+        return (f"shards {self.shards_done}/{self.shards_total} ({self.shards_reused} reused), "
+                f"{self.units_per_second:.1f} meshes/s, ETA {'?' if eta is None else _duration(eta)}")
+
+
+def _duration(seconds: float) -> str:
+    m, s = divmod(int(seconds + 0.5), 60)
+    h, m = divmod(m, 60)
+    return f"{h}h{m:02d}m" if h else f"{m}m{s:02d}s" if m else f"{s}s"
+
+
+def _print_progress(p: Progress) -> None:
+    end = "\n" if p.shards_done == p.shards_total else ""
+    print("\r" + p.line(), end=end, file=sys.stderr, flush=True)
+
+
+def _build_shard(out: str, index: int, units: List[Tuple[str, int]], options: "_pmtok.DatasetOptions") -> dict:
+    """The task: runs on a worker."""
+    return _pmtok.build_dataset_shard(out, index, units, options)
+
+
+@contextlib.contextmanager
+def _client_for(client: Optional["distributed.Client"], n_workers: Optional[int]) -> Iterator["distributed.Client"]:
+    if client is not None:
+        yield client
+        return
+    # Processes, not threads: the encoder releases the GIL, but a crash must take one worker, not the client.
+    with distributed.LocalCluster(n_workers=n_workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as local:
+        yield local
+
+
+def build_dataset(
+    inputs: Union[str, Iterable[str]],
+    out: str,
+    *,
+    client: Optional["distributed.Client"] = None,
+    shard_size: int = 1000,
+    bins: int = 128,
+    engine: str = "fast",
+    max_faces: int = 0,
+    max_tokens: int = 0,
+    augment: int = 1,
+    seed: int = 0,
+    repair: bool = False,
+    repair_max: float = 0.05,
+    verify: bool = False,
+    n_workers: Optional[int] = None,
+    retries: int = 2,
+    progress: Union[bool, Callable[[Progress], None]] = False,
+) -> dict:
+    """``pmtok dataset INPUTS --out OUT`` on a Dask cluster: the same files, byte for byte (but
+    ``summary.json``'s ``timing``), whatever the number of workers.
+
+    ``inputs`` are mesh files, directories and ``@list`` files, expanded on the client as the command
+    does (``pmtok.expand_inputs``). ``client=None`` starts a ``LocalCluster`` of ``n_workers``
+    processes (default: one per core) on 127.0.0.1. The options are ``pmtok dataset``'s (``augment``
+    is ``--augment``). A rerun into ``out`` reuses every complete shard, whether ``pmtok dataset`` or
+    this function made it.
+
+    A mesh that fails is an ``error`` line in the manifest. A task that raises is retried ``retries``
+    times; a worker that dies while running it is replaced and the task rerun (up to the scheduler's
+    ``distributed.scheduler.allowed-failures``). A shard still failing then raises
+    :class:`ShardFailedError` naming the shard and its inputs; the shards done stay done.
+    ``progress``: True prints a line (shards done/total, meshes per second, ETA) on stderr; a callable
+    gets a :class:`Progress` after each shard. Returns the summary (``pmtok.build_dataset``'s keys).
+    """
+    started = time.monotonic()
+    paths = _pmtok.expand_inputs([inputs] if isinstance(inputs, str) else list(inputs))
+    options = _pmtok.DatasetOptions(bins=bins, engine=engine, max_faces=max_faces, max_tokens=max_tokens,
+                                    shard_size=shard_size, variants=augment, seed=seed, repair=repair,
+                                    repair_max=repair_max, verify=verify)
+    out = os.path.abspath(out)  # workers may run in another directory; `out` is in no output file
+    _pmtok.open_dataset(paths, out, options)
+    shards = _pmtok.dataset_shards(paths, options)
+    report = _print_progress if progress is True else progress or None
+    state = Progress(len(shards), sum(len(units) for _, units in shards))
+    with _client_for(client, n_workers) as c:
+        run = uuid.uuid4().hex[:8]  # fresh keys: a rerun never meets the tasks of a run that died
+        futures = {
+            c.submit(_build_shard, out, index, units, options, key=f"pmtok-shard-{index:05d}-{run}",
+                     retries=retries): (index, units)
+            for index, units in shards
+        }
+        try:
+            for future in distributed.as_completed(futures):
+                index, units = futures[future]
+                if future.status != "finished":
+                    raise ShardFailedError(index, _distinct(path for path, _ in units), future.exception())
+                shard = future.result()
+                state.shards_done += 1
+                state.units_done += shard["units"]
+                if shard["shards_reused"]:
+                    state.shards_reused += 1
+                else:
+                    state.units_built += shard["units"]
+                if report:
+                    report(state)
+        except BaseException:
+            # KeyboardInterrupt, a failed shard: nothing more is started; complete shards stay for a rerun.
+            c.cancel(list(futures))
+            raise
+    return _pmtok.finish_dataset(paths, out, options, seconds=time.monotonic() - started,
+                                 shards_reused=state.shards_reused)
+
+
+def _distinct(paths: Iterable[str]) -> List[str]:
+    return list(dict.fromkeys(paths))
+
+
+def _summary_text(s: dict, out: str) -> str:
+    st = s["status"]
+    lines = [f"{s['units']} units: {st.get('ok', 0)} ok, {st.get('rejected', 0)} rejected, {st.get('skipped', 0)} skipped, "
+             f"{st.get('error', 0)} errors; {s['shards']} shards ({s['shards_reused']} reused), {s['tokens']} tokens -> {out}"]
+    lines += [f"  {reason:<22} {n}" for reason, n in s["reasons"].items()]
+    return "\n".join(lines)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python3 -m pmtok.dask``; exit codes as ``pmtok dataset``'s (0, 2 with error lines, 4 when a
+    verification failed; 2 when a shard failed)."""
+    ap = argparse.ArgumentParser(prog="python3 -m pmtok.dask",
+                                 description="pmtok dataset on a Dask cluster: the same bytes (docs/distributed.md)")
+    ap.add_argument("inputs", nargs="+", help="Mesh files, directories (searched recursively) or @list files")
+    ap.add_argument("-o", "--out", required=True, help="Output directory, shared with the workers (a rerun resumes)")
+    ap.add_argument("--scheduler", default="local",
+                    help="ADDRESS of a running dask scheduler (tcp://host:8786), or local:N for N local worker "
+                         "processes (default: local, one per core)")
+    ap.add_argument("--shard-size", type=int, default=1000, help="Meshes (input x variant) per shard and task (default 1000)")
+    ap.add_argument("--bins", type=int, default=128, help="Quantization bins per axis (default 128)")
+    ap.add_argument("--engine", choices=["fast", "cgal"], default="fast", help="Simplification engine (default fast)")
+    ap.add_argument("--max-faces", type=int, default=0, help="Skip inputs with more faces (0: no limit)")
+    ap.add_argument("--max-tokens", type=int, default=0, help="Truncate sequences to this length (0: no limit)")
+    ap.add_argument("--augment", type=int, default=1, help="Variants per input; variant 0 is the original (default 1)")
+    ap.add_argument("--seed", type=int, default=0, help="Augmentation seed (default 0)")
+    ap.add_argument("--repair", action="store_true", help="Remove the fewest faces needed to make meshes usable")
+    ap.add_argument("--repair-max", type=float, default=0.05, help="Largest share of faces a repair may remove")
+    ap.add_argument("--verify", action="store_true", help="Decode every sequence and check it before writing")
+    ap.add_argument("--retries", type=int, default=2, help="Retries of a shard whose task raised (default 2)")
+    ap.add_argument("--json", action="store_true", help="Print the summary as one JSON object")
+    a = ap.parse_args(argv)
+
+    client, n_workers = None, None
+    if a.scheduler == "local" or a.scheduler.startswith("local:"):
+        count = a.scheduler.partition(":")[2]
+        if count and (not count.isdigit() or int(count) < 1):
+            ap.error(f"--scheduler local:N wants N >= 1, got '{a.scheduler}'")
+        n_workers = int(count) if count else None
+    else:
+        client = distributed.Client(a.scheduler)
+    try:
+        s = build_dataset(a.inputs, a.out, client=client, shard_size=a.shard_size, bins=a.bins, engine=a.engine,
+                          max_faces=a.max_faces, max_tokens=a.max_tokens, augment=a.augment, seed=a.seed,
+                          repair=a.repair, repair_max=a.repair_max, verify=a.verify, n_workers=n_workers,
+                          retries=a.retries, progress=not a.json)
+    except (ShardFailedError, PmtokError) as e:
+        print(f"pmtok.dask: {e}", file=sys.stderr)
+        return 1 if isinstance(e, InvalidArgumentError) else 2
+    finally:
+        if client is not None:
+            client.close()
+    print(json.dumps(dict(s, out=a.out)) if a.json else _summary_text(s, a.out))
+    if s["reasons"].get("verify_failed"):
+        return 4
+    return 2 if s["status"].get("error") else 0
+
+
+if __name__ == "__main__":
+    # Through the package's module, not __main__: the workers unpickle the task as pmtok.dask._build_shard.
+    from pmtok.dask import main as _main
+
+    sys.exit(_main())

@@ -1,0 +1,192 @@
+"""pmtok.dask on real LocalClusters (worker processes on 127.0.0.1, started and closed here): the
+bytes of `pmtok dataset` whatever the workers, through a killed worker, a killed or interrupted
+client, and a shard that cannot be written."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+distributed = pytest.importorskip("distributed")
+
+import pmtok  # noqa: E402
+import pmtok.dask as pdask  # noqa: E402
+from conftest import DATA, grid_mesh, run_cli, torus  # noqa: E402
+
+# Small shards: many tasks from a small set, so there is something left to do when a test strikes.
+OPTIONS = dict(shard_size=3, augment=2, seed=7, bins=64)
+CLI_OPTIONS = ["--shard-size", "3", "--augment", "2", "--seed", "7", "--bins", "64"]
+TIMEOUT = 120  # seconds for anything that waits on the cluster
+pytestmark = pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")  # tornado, in distributed
+
+
+def dataset_files(folder):
+    """Every file's bytes, but summary.json without its timing block (the only part that differs)."""
+    out = {}
+    for name in sorted(os.listdir(folder)):
+        data = (folder / name).read_bytes()
+        if name == "summary.json":
+            summary = json.loads(data)
+            summary.pop("timing")
+            data = json.dumps(summary, sort_keys=True).encode()
+        out[name] = data
+    return out
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory):
+    """data/ and a generated folder with a rejected mesh, a broken file and a path that does not exist."""
+    folder = tmp_path_factory.mktemp("meshes")
+    for k in range(12):
+        pmtok.write_mesh(str(folder / f"torus{k:02d}.obj"), *torus(12 + 2 * k, 6 + k % 4))
+    for k in range(4):
+        pmtok.write_mesh(str(folder / f"grid{k}.ply"), *grid_mesh(4 + 3 * k))
+    # Three faces on the edge 0-1: cleaning rejects it (non_manifold_edge).
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], float)
+    pmtok.write_mesh(str(folder / "m_fin.obj"), vertices, np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]]))
+    (folder / "n_broken.obj").write_text("v 0 0 0\nf 1 2 3\n")  # a face index out of range
+    return [str(DATA), str(folder), str(folder / "o_missing.obj")]
+
+
+@pytest.fixture(scope="module")
+def reference(inputs, tmp_path_factory, cli):
+    """What `pmtok dataset` writes for `inputs` with OPTIONS."""
+    out = tmp_path_factory.mktemp("reference") / "out"
+    assert run_cli("dataset", *inputs, "--out", out, *CLI_OPTIONS, check=False).returncode == 2  # error lines
+    return dataset_files(out)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as c:
+        yield c
+
+
+@pytest.fixture
+def client(cluster):
+    with distributed.Client(cluster) as c:
+        c.wait_for_workers(2, timeout=TIMEOUT)
+        yield c
+
+
+def test_one_local_worker_writes_the_bytes_of_pmtok_dataset_with_the_clis_lines(inputs, reference, tmp_path):
+    out = tmp_path / "out"
+    summary = pdask.build_dataset(inputs, str(out), client=None, n_workers=1, **OPTIONS)
+    assert dataset_files(out) == reference
+    assert summary["units"] == 2 * 21 and summary["shards"] == 14 and summary["shards_reused"] == 0
+    lines = {(j["input"].rsplit("/", 1)[-1], j["variant"]): j for j in map(json.loads, open(out / "manifest.jsonl"))}
+    for name, status, reason in [("m_fin.obj", "rejected", "non_manifold_edge"), ("n_broken.obj", "error", "parse"),
+                                 ("o_missing.obj", "error", "io")]:
+        for variant in (0, 1):
+            line = lines[(name, variant)]
+            assert (line["status"], line["reason"], line["shard"], line["index"]) == (status, reason, None, None)
+            assert name in line["detail"] or status == "rejected"
+    assert summary["status"] == {"ok": 34, "rejected": 4, "error": 4}  # the teapot is rejected too
+
+
+def test_two_workers_write_the_same_bytes(inputs, reference, client, tmp_path):
+    out = tmp_path / "out"
+    seen = []
+    with distributed.get_task_stream(client) as tasks:
+        pdask.build_dataset(inputs, str(out), client=client, progress=lambda p: seen.append(p.shards_done), **OPTIONS)
+    assert dataset_files(out) == reference
+    assert seen == list(range(1, 15))
+    assert len({t["worker"] for t in tasks.data}) == 2  # both did some
+
+
+def test_a_worker_killed_mid_run_is_replaced_and_the_bytes_are_a_clean_runs(inputs, reference, client, tmp_path):
+    killed = []
+
+    def kill_a_busy_worker(progress):
+        if killed:
+            return
+        busy = [w for w, keys in client.processing().items() if keys]
+        assert busy, "no task left running to kill"
+        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+        os.kill(pid, signal.SIGKILL)
+        killed.append(pid)
+
+    out = tmp_path / "out"
+    pdask.build_dataset(inputs, str(out), client=client, progress=kill_a_busy_worker, **OPTIONS)
+    assert dataset_files(out) == reference
+    client.wait_for_workers(2, timeout=TIMEOUT)  # the nanny restarted it
+    assert killed and killed[0] not in client.run(os.getpid).values()
+
+
+def test_an_interrupted_run_resumes_from_either_front_with_the_same_bytes(inputs, reference, client, tmp_path, cli):
+    def interrupt_after_two_shards(progress):
+        if progress.shards_done == 2:
+            raise KeyboardInterrupt
+
+    # Interrupted on Dask (Ctrl-C in the client), finished by the command: the complete shards are reused.
+    out = tmp_path / "dask_first"
+    with pytest.raises(KeyboardInterrupt):
+        pdask.build_dataset(inputs, str(out), client=client, progress=interrupt_after_two_shards, **OPTIONS)
+    assert not (out / "manifest.jsonl").exists()
+    parts = [n for n in os.listdir(out) if n.startswith("manifest-")]
+    assert 2 <= len(parts) < 14
+    done = json.loads(run_cli("dataset", *inputs, "--out", out, *CLI_OPTIONS, "--json", check=False).stdout)
+    assert done["shards_reused"] >= 2
+    assert dataset_files(out) == reference
+
+    # Interrupted in the command (as if killed after two shards), finished on Dask.
+    out = tmp_path / "cli_first"
+    run_cli("dataset", *inputs, "--out", out, *CLI_OPTIONS, "--stop-after-shards", "2", check=False)
+    assert not (out / "manifest.jsonl").exists()
+    summary = pdask.build_dataset(inputs, str(out), client=client, **OPTIONS)
+    assert summary["shards_reused"] == 2
+    assert dataset_files(out) == reference
+
+
+def test_a_client_killed_mid_run_leaves_complete_shards_that_the_same_call_reuses(inputs, reference, cluster, client,
+                                                                              tmp_path):
+    out = tmp_path / "out"
+    # The client dies at once, with no chance to clean up, when its third shard arrives.
+    script = textwrap.dedent(f"""
+        import os, signal, distributed, pmtok.dask
+        def die(progress):
+            if progress.shards_done == 3:
+                os.kill(os.getpid(), signal.SIGKILL)
+        with distributed.Client({cluster.scheduler_address!r}) as client:
+            pmtok.dask.build_dataset({inputs!r}, {str(out)!r}, client=client, progress=die, **{OPTIONS!r})
+    """)
+    died = subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=TIMEOUT)
+    assert died.returncode == -signal.SIGKILL, died.stderr.decode()
+    assert not (out / "manifest.jsonl").exists()
+    summary = pdask.build_dataset(inputs, str(out), client=client, **OPTIONS)
+    assert summary["shards_reused"] >= 3
+    assert dataset_files(out) == reference
+
+
+def test_the_command_on_a_running_scheduler_writes_the_same_bytes(inputs, reference, cluster, tmp_path):
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "pmtok.dask", *inputs, "--out", str(out), "--scheduler",
+                        cluster.scheduler_address, *CLI_OPTIONS, "--json"],
+                       capture_output=True, timeout=TIMEOUT, cwd=tmp_path)
+    assert r.returncode == 2, r.stderr.decode()  # as pmtok dataset: the run has error lines
+    summary = json.loads(r.stdout)
+    assert summary["out"] == str(out) and summary["status"]["error"] == 4
+    assert dataset_files(out) == reference
+    again = subprocess.run([sys.executable, "-m", "pmtok.dask", *inputs, "--out", str(out), "--scheduler",
+                            cluster.scheduler_address, "--bins", "128"], capture_output=True, timeout=TIMEOUT)
+    assert again.returncode == 1 and b"holds a run with other inputs or options" in again.stderr
+
+
+def test_a_shard_that_fails_on_every_try_stops_the_run_naming_the_shard_and_its_inputs(inputs, client, tmp_path):
+    out = tmp_path / "out"
+    (out / "tokens-00004.npy").mkdir(parents=True)  # shard 4's tokens cannot be renamed into place
+    shard4 = pmtok.dataset_shards(pmtok.expand_inputs(inputs), pmtok.DatasetOptions(shard_size=3, variants=2))[4][1]
+    with pytest.raises(pdask.ShardFailedError) as failed:
+        pdask.build_dataset(inputs, str(out), client=client, retries=1, **OPTIONS)
+    assert failed.value.shard == 4
+    assert failed.value.inputs == list(dict.fromkeys(path for path, _ in shard4)) and len(failed.value.inputs) == 2
+    message = str(failed.value)
+    assert message.startswith("shard 4 failed on every try") and "tokens-00004.npy" in message
+    assert all(path in message for path in failed.value.inputs)
+    assert not (out / "manifest.jsonl").exists()
