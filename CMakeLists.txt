@@ -65,6 +65,10 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pmtokConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pmtokConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pmtok)
 
+if(PMTOK_BUILD_TESTS)
+  enable_testing()  # before python/, whose pytest suite is a CTest test
+endif()
+
 # ---- the Python module -------------------------------------------------------------------------
 if(PMTOK_BUILD_PYTHON)
   # Debian's interpreter, where python3-numpy and python3-torch install: another python3 may come
@@ -79,7 +83,6 @@ endif()
 
 # ---- tests -------------------------------------------------------------------------------------
 if(PMTOK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(PMTOK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
