@@ -47,6 +47,7 @@ class Progress:
     def __init__(self, shards_total: int, units_total: int):
         self.shards_total, self.units_total = shards_total, units_total
         self.shards_done = self.shards_reused = self.units_done = self.units_built = 0
+        self.work_seconds = 0.0  # the shards' own wall time inside their tasks, summed
         self.started = time.monotonic()
 
     @property
@@ -80,8 +81,11 @@ def _print_progress(p: Progress) -> None:
     print("\r" + p.line(), end=end, file=sys.stderr, flush=True)
 
 
-def _build_shard(out: str, index: int, units: List[Tuple[str, int]], options: "_pmtok.DatasetOptions") -> dict:
+def _build_shard(out: str, index: int, units: List[Tuple[str, int]], options: "_pmtok.DatasetOptions",
+                 version: str) -> dict:
     """The task: runs on a worker."""
+    if _pmtok.__version__ != version:  # its sequences could differ from the client's (run.json's) version
+        raise RuntimeError(f"this worker has pmtok {_pmtok.__version__}, the client {version}")
     return _pmtok.build_dataset_shard(out, index, units, options)
 
 
@@ -145,7 +149,7 @@ def build_dataset(
     with _client_for(client, n_workers) as c:
         run = uuid.uuid4().hex[:8]  # fresh keys: a rerun never meets the tasks of a run that died
         futures = {
-            c.submit(_build_shard, out, index, units, options, key=f"pmtok-shard-{index:05d}-{run}",
+            c.submit(_build_shard, out, index, units, options, _pmtok.__version__, key=f"pmtok-shard-{index:05d}-{run}",
                      retries=retries): (index, units)
             for index, units in shards
         }
@@ -157,6 +161,7 @@ def build_dataset(
                 shard = future.result()
                 state.shards_done += 1
                 state.units_done += shard["units"]
+                state.work_seconds += shard["seconds"]
                 if shard["shards_reused"]:
                     state.shards_reused += 1
                 else:

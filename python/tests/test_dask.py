@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -75,6 +76,14 @@ def client(cluster):
         yield c
 
 
+def wait_until_idle(client):
+    """Until no worker runs a task (cancelling a task does not stop the thread running it)."""
+    deadline = time.monotonic() + TIMEOUT
+    while any(client.run(lambda dask_worker: dask_worker.state.executing_count).values()):
+        assert time.monotonic() < deadline, "the workers are still busy"
+        time.sleep(0.05)
+
+
 def test_one_local_worker_writes_the_bytes_of_pmtok_dataset_with_the_clis_lines(inputs, reference, tmp_path):
     out = tmp_path / "out"
     summary = pdask.build_dataset(inputs, str(out), client=None, n_workers=1, **OPTIONS)
@@ -101,22 +110,38 @@ def test_two_workers_write_the_same_bytes(inputs, reference, client, tmp_path):
 
 
 def test_a_worker_killed_mid_run_is_replaced_and_the_bytes_are_a_clean_runs(inputs, reference, client, tmp_path):
-    killed = []
+    flag = str(tmp_path / "killed")
 
-    def kill_a_busy_worker(progress):
-        if killed:
-            return
-        busy = [w for w, keys in client.processing().items() if keys]
-        assert busy, "no task left running to kill"
-        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
-        os.kill(pid, signal.SIGKILL)
-        killed.append(pid)
+    class KillAtSecondShard(distributed.WorkerPlugin):
+        """SIGKILLs its worker process as the worker starts executing its second shard, once per
+        cluster (the flag file): a task lost mid-run, whatever the speed of the machine."""
 
-    out = tmp_path / "out"
-    pdask.build_dataset(inputs, str(out), client=client, progress=kill_a_busy_worker, **OPTIONS)
-    assert dataset_files(out) == reference
+        started = 0
+
+        def transition(self, key, start, finish, **kwargs):
+            if finish != "executing" or not str(key).startswith("pmtok-shard-"):
+                return
+            self.started += 1
+            if self.started == 2:
+                try:
+                    os.close(os.open(flag, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+                except FileExistsError:
+                    return
+                os.kill(os.getpid(), signal.SIGKILL)
+
+    before = set(client.run(os.getpid).values())
+    client.register_worker_plugin(KillAtSecondShard(), name="kill-at-second-shard")
+    try:
+        out = tmp_path / "out"
+        summary = pdask.build_dataset(inputs, str(out), client=client, **OPTIONS)
+    finally:
+        client.unregister_worker_plugin("kill-at-second-shard")
+    assert os.path.exists(flag)
+    # (A shard the killed worker had completed is rerun, as its result died with it, and reused.)
+    assert dataset_files(out) == reference and summary["shards_reused"] <= 1
     client.wait_for_workers(2, timeout=TIMEOUT)  # the nanny restarted it
-    assert killed and killed[0] not in client.run(os.getpid).values()
+    after = set(client.run(os.getpid).values())
+    assert len(before - after) == 1 and len(after) == 2  # one process was replaced
 
 
 def test_an_interrupted_run_resumes_from_either_front_with_the_same_bytes(inputs, reference, client, tmp_path, cli):
@@ -129,10 +154,11 @@ def test_an_interrupted_run_resumes_from_either_front_with_the_same_bytes(inputs
     with pytest.raises(KeyboardInterrupt):
         pdask.build_dataset(inputs, str(out), client=client, progress=interrupt_after_two_shards, **OPTIONS)
     assert not (out / "manifest.jsonl").exists()
-    parts = [n for n in os.listdir(out) if n.startswith("manifest-")]
-    assert 2 <= len(parts) < 14
+    wait_until_idle(client)  # the tasks running when the client stopped may complete (on a fast machine all)
+    parts = [n for n in os.listdir(out) if n.startswith("manifest-") and n.endswith(".jsonl")]
+    assert len(parts) >= 2
     done = json.loads(run_cli("dataset", *inputs, "--out", out, *CLI_OPTIONS, "--json", check=False).stdout)
-    assert done["shards_reused"] >= 2
+    assert done["shards_reused"] == len(parts)
     assert dataset_files(out) == reference
 
     # Interrupted in the command (as if killed after two shards), finished on Dask.
