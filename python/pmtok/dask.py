@@ -28,7 +28,7 @@ import distributed
 from . import _pmtok
 from .errors import InvalidArgumentError, PmtokError
 
-__all__ = ["build_dataset", "ShardFailedError", "Progress", "main"]
+__all__ = ["build_dataset", "local_cluster", "ShardFailedError", "Progress", "main"]
 
 
 class ShardFailedError(RuntimeError):
@@ -95,10 +95,17 @@ def _client_for(client: Optional["distributed.Client"], n_workers: Optional[int]
         yield client
         return
     # Processes, not threads: the encoder releases the GIL, but a crash must take one worker, not the client.
-    with distributed.LocalCluster(n_workers=n_workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as local:
+    with local_cluster(n_workers or os.cpu_count() or 1) as cluster, distributed.Client(cluster) as local:
         yield local
+
+
+def local_cluster(n_workers: int) -> "distributed.LocalCluster":
+    """A LocalCluster of ``n_workers`` single-threaded processes listening on 127.0.0.1 only.
+
+    Every address is given: with ``dashboard_address=None``, distributed 2022.12 still serves HTTP
+    on all interfaces (the scheduler on 8787, each worker on a random port)."""
+    return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                    dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0")
 
 
 def build_dataset(

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 distributed = pytest.importorskip("distributed")
+import dask  # noqa: E402  (installed with distributed)
 
 import pmtok  # noqa: E402
 import pmtok.dask as pdask  # noqa: E402
@@ -64,8 +65,7 @@ def reference(inputs, tmp_path_factory, cli):
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as c:
+    with pdask.local_cluster(2) as c:
         yield c
 
 
@@ -82,6 +82,15 @@ def wait_until_idle(client):
     while any(client.run(lambda dask_worker: dask_worker.state.executing_count).values()):
         assert time.monotonic() < deadline, "the workers are still busy"
         time.sleep(0.05)
+
+
+def test_the_local_cluster_listens_on_loopback_only(cluster):
+    import psutil  # a dependency of distributed
+
+    processes = [psutil.Process()] + psutil.Process().children(recursive=True)  # the scheduler is in this one
+    listening = [c.laddr for p in processes for c in p.connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+    assert len(listening) >= 5  # scheduler, its HTTP server, and per worker at least itself and its nanny
+    assert {address.ip for address in listening} == {"127.0.0.1"}
 
 
 def test_one_local_worker_writes_the_bytes_of_pmtok_dataset_with_the_clis_lines(inputs, reference, tmp_path):
@@ -216,3 +225,22 @@ def test_a_shard_that_fails_on_every_try_stops_the_run_naming_the_shard_and_its_
     assert message.startswith("shard 4 failed on every try") and "tokens-00004.npy" in message
     assert all(path in message for path in failed.value.inputs)
     assert not (out / "manifest.jsonl").exists()
+
+
+def test_a_shard_that_keeps_killing_its_worker_stops_the_run_naming_the_shard(inputs, tmp_path):
+    class KillOnShard4(distributed.WorkerPlugin):
+        """What a mesh that segfaults the encoder does: the worker process dies each time it runs shard 4."""
+
+        def transition(self, key, start, finish, **kwargs):
+            if finish == "executing" and str(key).startswith("pmtok-shard-00004-"):
+                os.kill(os.getpid(), signal.SIGKILL)
+
+    # The scheduler (in this process) gives up on a task after it has killed 2 workers.
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}), \
+            pdask.local_cluster(1) as cluster, distributed.Client(cluster) as client:
+        client.register_worker_plugin(KillOnShard4())
+        with pytest.raises(pdask.ShardFailedError) as failed:
+            pdask.build_dataset(inputs, str(tmp_path / "out"), client=client, **OPTIONS)
+    assert failed.value.shard == 4 and isinstance(failed.value.cause, distributed.KilledWorker)
+    assert str(failed.value).startswith("shard 4 failed on every try (KilledWorker")
+    assert not (tmp_path / "out" / "manifest.jsonl").exists()
