@@ -4,7 +4,7 @@ units, and Dask's overhead per shard. A benchmark, not a test: it prints figures
 asserts nothing about time (docs/performance.md, *Distributed builds*).
 
 usage: PYTHONPATH=build/python /usr/bin/python3 bench/dask_bench.py [--corpus DIR] [--augment 4]
-           [--shard-size 50] [--workers 2] [--repeat 1] [--cli build/pmtok]
+           [--shard-size 50] [--workers 2] [--repeat 3] [--cli build/pmtok]
 
 Every run writes a fresh directory; all of them must hold the same bytes (checked, printed). Each
 LocalCluster is started before its run and its start-up is reported apart. The default shard size
@@ -16,6 +16,7 @@ import argparse
 import json
 import os
 import pathlib
+import resource
 import shutil
 import subprocess
 import sys
@@ -23,6 +24,7 @@ import tempfile
 import time
 
 import distributed
+import psutil
 
 import pmtok
 import pmtok.dask
@@ -54,7 +56,7 @@ def main():
     ap.add_argument("--augment", type=int, default=4)
     ap.add_argument("--shard-size", type=int, default=50)
     ap.add_argument("--workers", type=int, default=2, help="the largest worker / job count (from 1)")
-    ap.add_argument("--repeat", type=int, default=1, help="runs per configuration; the fastest counts")
+    ap.add_argument("--repeat", type=int, default=3, help="rounds of runs; the fastest of each configuration counts")
     ap.add_argument("--cli", default=os.environ.get("PMTOK_CLI", str(ROOT / "build" / "pmtok")))
     a = ap.parse_args()
 
@@ -66,53 +68,62 @@ def main():
     print(f"{units} units ({a.corpus}, --augment {a.augment}), {shards} shards of {a.shard_size}; "
           f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
     scratch = pathlib.Path(tempfile.mkdtemp(prefix="pmtok-dask-bench-"))
-    results, outputs, work = {}, [], {}
     try:
-        for n in range(1, a.workers + 1):
-            best = None
-            for r in range(a.repeat):
-                out = scratch / f"cli-j{n}-{r}"
-                wall, _ = timed(lambda: subprocess.run([a.cli, "dataset", *inputs, "--out", str(out), *cli_options,
-                                                        "--jobs", str(n)], capture_output=True))
-                outputs.append(out)
-                best = wall if best is None else min(best, wall)
-            results[("cli", n)] = best
-            print(f"  pmtok dataset --jobs {n}: {best:7.2f} s  {units / best:7.1f} units/s", flush=True)
-        for n in range(1, a.workers + 1):
-            best = None
-            for r in range(a.repeat):
-                start_up, cluster = timed(lambda: pmtok.dask.local_cluster(n))
-                with cluster, distributed.Client(cluster) as client:
-                    client.wait_for_workers(n)
-                    out = scratch / f"dask-w{n}-{r}"
-                    last = []
-                    wall, _ = timed(lambda: pmtok.dask.build_dataset(inputs, str(out), client=client,
-                                                                      progress=last.append, **options))
-                    outputs.append(out)
-                if best is None or wall < best[0]:
-                    best = (wall, start_up, last[-1].work_seconds)
-            results[("dask", n)] = best[0]
-            work[n] = best[2]
-            print(f"  pmtok.dask {n} worker{'s' if n > 1 else ' '}: {best[0]:7.2f} s  {units / best[0]:7.1f} units/s"
-                  f"  (cluster start-up {best[1]:.1f} s, not counted; the shards' own work {best[2]:.2f} s)", flush=True)
+        outputs = []
 
+        def run_cli(n, out):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            wall, _ = timed(lambda: subprocess.run([a.cli, "dataset", *inputs, "--out", str(out), *cli_options, "--jobs",
+                                                    str(n)], capture_output=True, check=False))
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime), None, None
+
+        def run_dask(n, out):
+            start_up, cluster = timed(lambda: pmtok.dask.local_cluster(n))
+            with cluster, distributed.Client(cluster) as client:
+                client.wait_for_workers(n)
+                cpu = lambda: sum(client.run(lambda: sum(psutil.Process().cpu_times()[:2])).values()) + time.process_time()
+                last, before = [], cpu()
+                wall, _ = timed(lambda: pmtok.dask.build_dataset(inputs, str(out), client=client, progress=last.append,
+                                                                  **options))
+                return wall, cpu() - before, start_up, last[-1].work_seconds
+
+        # Rounds of every configuration, so that a change of the machine's load touches all of them alike.
+        best = {}
+        for r in range(a.repeat):
+            for kind, run in (("cli", run_cli), ("dask", run_dask)):
+                for n in range(1, a.workers + 1):
+                    out = scratch / f"{kind}-{n}-{r}"
+                    load = os.getloadavg()[0]
+                    result = run(n, out) + (load,)
+                    outputs.append(out)
+                    if (kind, n) not in best or result[0] < best[(kind, n)][0]:
+                        best[(kind, n)] = result
+        for (kind, n), (wall, cpu, start_up, work, load) in sorted(best.items()):
+            name = f"pmtok dataset --jobs {n}" if kind == "cli" else f"pmtok.dask, {n} worker{'s' if n > 1 else ''} "
+            extra = "" if kind == "cli" else f"; cluster start-up {start_up:.1f} s not counted; shards' own work {work:.2f} s"
+            print(f"  {name:24} {wall:7.2f} s {units / wall:7.1f} units/s  CPU {cpu:6.2f} s "
+                  f"(load {load:.1f}{extra})")
         same = all(dataset_bytes(o) == dataset_bytes(outputs[0]) for o in outputs[1:])
         print(f"  every output the same bytes: {'yes' if same else 'NO'}")
         top = a.workers
+        wall = {k: v[0] for k, v in best.items()}
         print("ratios:")
-        print(f"  speed-up, {top} workers over 1:        {results[('dask', 1)] / results[('dask', top)]:.2f}"
-              f"  (target >= {0.9 * top:.1f})")
-        print(f"  speed-up, --jobs {top} over --jobs 1:   {results[('cli', 1)] / results[('cli', top)]:.2f}")
+        print(f"  speed-up, {top} workers over 1:       {wall[('dask', 1)] / wall[('dask', top)]:.2f}  (target >= {0.9 * top:.1f})")
+        print(f"  speed-up, --jobs {top} over --jobs 1:  {wall[('cli', 1)] / wall[('cli', top)]:.2f}")
         for n in range(1, top + 1):
-            print(f"  units/s, pmtok.dask over pmtok dataset, {n}: {results[('cli', n)] / results[('dask', n)]:.3f}")
-        # Dask's share: a worker's wall time not spent inside the shard's own work, per shard (with
-        # more than one worker this also counts the tail, workers idle while the last shards finish).
-        per_unit = work[1] / units
+            print(f"  units/s of pmtok.dask over pmtok dataset, {n}: {wall[('cli', n)] / wall[('dask', n)]:.3f}")
+        # Dask's share: wall time a worker spends outside the shard's own work (with more than one worker
+        # this also counts the tail, workers idle while the last shards finish), and the CPU time the
+        # client, scheduler and workers spend beyond the command's, per shard.
+        per_unit = best[("dask", 1)][3] / units
         for n in range(1, top + 1):
-            overhead = (results[("dask", n)] * n - work[n]) / shards
-            print(f"  Dask overhead per shard, {n} worker{'s' if n > 1 else ''}: {overhead * 1e3:6.1f} ms = "
-                  f"{overhead / (a.shard_size * per_unit):6.2%} of a {a.shard_size}-unit shard's work, "
-                  f"{overhead / (1000 * per_unit):6.3%} of a 1000-unit (default) shard's")
+            wall_overhead = (wall[("dask", n)] * n - best[("dask", n)][3]) / shards
+            cpu_overhead = (best[("dask", n)][1] - best[("cli", 1)][1]) / shards
+            print(f"  Dask overhead per shard, {n} worker{'s' if n > 1 else ''}: wall {wall_overhead * 1e3:6.1f} ms = "
+                  f"{wall_overhead / (a.shard_size * per_unit):6.2%} of a {a.shard_size}-unit shard's work, "
+                  f"{wall_overhead / (1000 * per_unit):6.3%} of a 1000-unit (default) shard's; "
+                  f"CPU {cpu_overhead * 1e3:6.1f} ms")
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 
