@@ -58,10 +58,7 @@ int run_dataset(DatasetCommand& c) {
         j["seconds"] = rounded(s.seconds, 3);
         print_json(j);
     } else {
-        std::printf("%zu units: %zu ok, %zu rejected, %zu skipped, %zu errors; %zu shards (%zu reused), %zu tokens -> %s\n",
-                    s.units, get(s.status, "ok"), get(s.status, "rejected"), get(s.status, "skipped"),
-                    get(s.status, "error"), s.shards, s.shards_reused, s.tokens, c.out.c_str());
-        for (const auto& [reason, n] : s.reasons) std::printf("  %-22s %zu\n", reason.c_str(), n);
+        std::fputs(dataset_summary_text(s, c.out).c_str(), stdout);
     }
     if (get(s.reasons, "verify_failed")) return kExitMismatch;
     return get(s.status, "error") ? kExitInput : kExitOk;

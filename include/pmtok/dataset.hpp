@@ -100,4 +100,8 @@ DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::
                              const DatasetOptions& options,
                              const std::function<void(const DatasetProgress&)>& progress = {});
 
+// What `pmtok dataset` prints at the end: "N units: A ok, B rejected, C skipped, D errors; S shards (R
+// reused), T tokens -> out_dir", then a line per reason with its count.
+std::string dataset_summary_text(const DatasetSummary& summary, const std::string& out_dir);
+
 }  // namespace pmtok

@@ -33,12 +33,15 @@ __all__ = ["build_dataset", "local_cluster", "ShardFailedError", "Progress", "ma
 
 class ShardFailedError(RuntimeError):
     """A shard's task failed on every try (an output that cannot be written, workers killed while
-    running it): the run stops. ``shard`` is its index, ``inputs`` its distinct input paths."""
+    running it): the run stops. ``shard`` is its index, ``inputs`` its distinct input paths, ``cause``
+    the last exception (``distributed.KilledWorker`` when it kept killing workers)."""
 
-    def __init__(self, shard: int, inputs: List[str], cause: BaseException):
-        self.shard, self.inputs, self.cause = shard, inputs, cause
-        shown = ", ".join(inputs[:10]) + (f" and {len(inputs) - 10} more" if len(inputs) > 10 else "")
-        super().__init__(f"shard {shard} failed on every try ({type(cause).__name__}: {cause}); its inputs: {shown}")
+    def __init__(self, shard: int, first_unit: int, units: List[Tuple[str, int]], cause: BaseException):
+        self.shard, self.cause = shard, cause
+        self.inputs = list(dict.fromkeys(path for path, _ in units))
+        shown = ", ".join(self.inputs[:10]) + (f" and {len(self.inputs) - 10} more" if len(self.inputs) > 10 else "")
+        super().__init__(f"shard {shard} (units {first_unit}-{first_unit + len(units) - 1}) failed on every try "
+                         f"({type(cause).__name__}: {cause}); its inputs: {shown}")
 
 
 class Progress:
@@ -164,7 +167,7 @@ def build_dataset(
             for future in distributed.as_completed(futures):
                 index, units = futures[future]
                 if future.status != "finished":
-                    raise ShardFailedError(index, _distinct(path for path, _ in units), future.exception())
+                    raise ShardFailedError(index, index * shard_size, units, future.exception())
                 shard = future.result()
                 state.shards_done += 1
                 state.units_done += shard["units"]
@@ -178,21 +181,11 @@ def build_dataset(
         except BaseException:
             # KeyboardInterrupt, a failed shard: nothing more is started; complete shards stay for a rerun.
             c.cancel(list(futures))
+            if report is _print_progress:
+                print(file=sys.stderr)  # end the progress line
             raise
     return _pmtok.finish_dataset(paths, out, options, seconds=time.monotonic() - started,
                                  shards_reused=state.shards_reused)
-
-
-def _distinct(paths: Iterable[str]) -> List[str]:
-    return list(dict.fromkeys(paths))
-
-
-def _summary_text(s: dict, out: str) -> str:
-    st = s["status"]
-    lines = [f"{s['units']} units: {st.get('ok', 0)} ok, {st.get('rejected', 0)} rejected, {st.get('skipped', 0)} skipped, "
-             f"{st.get('error', 0)} errors; {s['shards']} shards ({s['shards_reused']} reused), {s['tokens']} tokens -> {out}"]
-    lines += [f"  {reason:<22} {n}" for reason, n in s["reasons"].items()]
-    return "\n".join(lines)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
@@ -226,7 +219,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             ap.error(f"--scheduler local:N wants N >= 1, got '{a.scheduler}'")
         n_workers = int(count) if count else None
     else:
-        client = distributed.Client(a.scheduler)
+        try:
+            client = distributed.Client(a.scheduler, timeout=30)
+        except OSError as e:
+            print(f"pmtok.dask: cannot reach the scheduler {a.scheduler}: {e}", file=sys.stderr)
+            return 2
     try:
         s = build_dataset(a.inputs, a.out, client=client, shard_size=a.shard_size, bins=a.bins, engine=a.engine,
                           max_faces=a.max_faces, max_tokens=a.max_tokens, augment=a.augment, seed=a.seed,
@@ -238,7 +235,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     finally:
         if client is not None:
             client.close()
-    print(json.dumps(dict(s, out=a.out)) if a.json else _summary_text(s, a.out))
+    if a.json:
+        print(json.dumps(dict(s, out=a.out)))
+    else:
+        sys.stdout.write(_pmtok.dataset_summary_text(s, a.out))
     if s["reasons"].get("verify_failed"):
         return 4
     return 2 if s["status"].get("error") else 0

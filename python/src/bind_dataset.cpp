@@ -28,6 +28,22 @@ py::dict summary_dict(const DatasetSummary& s) {
     return d;
 }
 
+DatasetSummary summary_from_dict(const py::dict& d) {
+    DatasetSummary s;
+    s.units = d["units"].cast<size_t>();
+    s.status = d["status"].cast<std::map<std::string, size_t>>();
+    s.reasons = d["reasons"].cast<std::map<std::string, size_t>>();
+    s.shards = d["shards"].cast<size_t>();
+    s.shards_reused = d["shards_reused"].cast<size_t>();
+    s.sequences = d["sequences"].cast<size_t>();
+    s.tokens = d["tokens"].cast<size_t>();
+    s.faces = d["faces"].cast<size_t>();
+    s.truncated = d["truncated"].cast<size_t>();
+    s.seconds = d["seconds"].cast<double>();
+    s.interrupted = d["interrupted"].cast<bool>();
+    return s;
+}
+
 DatasetOptions dataset_options(uint32_t bins, const std::string& engine, size_t max_faces, size_t max_tokens,
                                size_t shard_size, uint32_t variants, uint64_t seed, bool repair, double repair_max,
                                bool verify, unsigned jobs) {
@@ -193,6 +209,13 @@ A mesh that fails is an error line in the manifest, not an exception. Returns th
 After every shard is complete: writes manifest.jsonl, vocab.json and summary.json (its timing block
 from ``seconds`` and ``shards_reused``) and returns the run's summary. Raises ReadError naming a
 missing manifest part.)doc");
+
+    m.def(
+        "dataset_summary_text",
+        [](const py::dict& summary, const std::string& out) { return dataset_summary_text(summary_from_dict(summary), out); },
+        py::arg("summary"), py::arg("out"), R"doc(
+What `pmtok dataset` prints at the end, for a summary from build_dataset or finish_dataset: the
+counts by status, shards and tokens, then a line per reason.)doc");
 
     m.def(
         "read_token_file",

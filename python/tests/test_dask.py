@@ -208,9 +208,14 @@ def test_the_command_on_a_running_scheduler_writes_the_same_bytes(inputs, refere
     summary = json.loads(r.stdout)
     assert summary["out"] == str(out) and summary["status"]["error"] == 4
     assert dataset_files(out) == reference
+    # Run again, every shard reused: the same summary lines as the command's.
     again = subprocess.run([sys.executable, "-m", "pmtok.dask", *inputs, "--out", str(out), "--scheduler",
+                            cluster.scheduler_address, *CLI_OPTIONS], capture_output=True, timeout=TIMEOUT)
+    assert again.returncode == 2 and b"14 shards (14 reused)" in again.stdout
+    assert again.stdout == run_cli("dataset", *inputs, "--out", out, *CLI_OPTIONS, check=False).stdout
+    other = subprocess.run([sys.executable, "-m", "pmtok.dask", *inputs, "--out", str(out), "--scheduler",
                             cluster.scheduler_address, "--bins", "128"], capture_output=True, timeout=TIMEOUT)
-    assert again.returncode == 1 and b"holds a run with other inputs or options" in again.stderr
+    assert other.returncode == 1 and b"holds a run with other inputs or options" in other.stderr
 
 
 def test_a_shard_that_fails_on_every_try_stops_the_run_naming_the_shard_and_its_inputs(inputs, client, tmp_path):
@@ -222,7 +227,7 @@ def test_a_shard_that_fails_on_every_try_stops_the_run_naming_the_shard_and_its_
     assert failed.value.shard == 4
     assert failed.value.inputs == list(dict.fromkeys(path for path, _ in shard4)) and len(failed.value.inputs) == 2
     message = str(failed.value)
-    assert message.startswith("shard 4 failed on every try") and "tokens-00004.npy" in message
+    assert message.startswith("shard 4 (units 12-14) failed on every try") and "tokens-00004.npy" in message
     assert all(path in message for path in failed.value.inputs)
     assert not (out / "manifest.jsonl").exists()
 
@@ -242,5 +247,5 @@ def test_a_shard_that_keeps_killing_its_worker_stops_the_run_naming_the_shard(in
         with pytest.raises(pdask.ShardFailedError) as failed:
             pdask.build_dataset(inputs, str(tmp_path / "out"), client=client, **OPTIONS)
     assert failed.value.shard == 4 and isinstance(failed.value.cause, distributed.KilledWorker)
-    assert str(failed.value).startswith("shard 4 failed on every try (KilledWorker")
+    assert str(failed.value).startswith("shard 4 (units 12-14) failed on every try (KilledWorker")
     assert not (tmp_path / "out" / "manifest.jsonl").exists()

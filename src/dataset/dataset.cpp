@@ -334,6 +334,19 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
     return summary;
 }
 
+std::string dataset_summary_text(const DatasetSummary& s, const std::string& out_dir) {
+    std::ostringstream text;
+    text << s.units << " units: " << count_of(s.status, "ok") << " ok, " << count_of(s.status, "rejected")
+         << " rejected, " << count_of(s.status, "skipped") << " skipped, " << count_of(s.status, "error") << " errors; "
+         << s.shards << " shards (" << s.shards_reused << " reused), " << s.tokens << " tokens -> " << out_dir << "\n";
+    for (const auto& [reason, n] : s.reasons) {
+        char line[64];
+        std::snprintf(line, sizeof line, "  %-22s ", reason.c_str());
+        text << line << n << "\n";
+    }
+    return text.str();
+}
+
 DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
                              const DatasetOptions& o, const std::function<void(const DatasetProgress&)>& progress) {
     const auto start = SteadyClock::now();
