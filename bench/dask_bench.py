@@ -113,6 +113,11 @@ def main():
         print(f"  speed-up, --jobs {top} over --jobs 1:  {wall[('cli', 1)] / wall[('cli', top)]:.2f}")
         for n in range(1, top + 1):
             print(f"  units/s of pmtok.dask over pmtok dataset, {n}: {wall[('cli', n)] / wall[('dask', n)]:.3f}")
+        # What the speed-up would be if every worker had a core of its own: the share of the workers'
+        # time spent inside shards (a loaded machine slows the shards, not this share).
+        for n in range(1, top + 1):
+            busy = best[("dask", n)][3] / (wall[("dask", n)] * n)
+            print(f"  workers busy inside shards, {n}: {busy:.1%} (speed-up at this share: {busy * n:.2f})")
         # Dask's share: wall time a worker spends outside the shard's own work (with more than one worker
         # this also counts the tail, workers idle while the last shards finish), and the CPU time the
         # client, scheduler and workers spend beyond the command's, per shard.
