@@ -155,8 +155,8 @@ def build_dataset(
     _pmtok.open_dataset(paths, out, options)
     shards = _pmtok.dataset_shards(paths, options)
     report = _print_progress if progress is True else progress or None
-    state = Progress(len(shards), sum(len(units) for _, units in shards))
     with _client_for(client, n_workers) as c:
+        state = Progress(len(shards), sum(len(units) for _, units in shards))  # rates from here, not the start-up
         run = uuid.uuid4().hex[:8]  # fresh keys: a rerun never meets the tasks of a run that died
         futures = {
             c.submit(_build_shard, out, index, units, options, _pmtok.__version__, key=f"pmtok-shard-{index:05d}-{run}",
