@@ -108,11 +108,14 @@ def test_one_local_worker_writes_the_bytes_of_pmtok_dataset_with_the_clis_lines(
     assert summary["status"] == {"ok": 34, "rejected": 4, "error": 4}  # the teapot is rejected too
 
 
-def test_two_workers_write_the_same_bytes(inputs, reference, client, tmp_path):
+def test_two_workers_write_the_same_bytes_from_a_list_file(inputs, reference, client, tmp_path):
+    listed = tmp_path / "inputs.txt"  # the same paths, one per line, as `@inputs.txt`
+    listed.write_text("".join(path + "\n" for path in pmtok.expand_inputs(inputs)))
     out = tmp_path / "out"
     seen = []
     with distributed.get_task_stream(client) as tasks:
-        pdask.build_dataset(inputs, str(out), client=client, progress=lambda p: seen.append(p.shards_done), **OPTIONS)
+        pdask.build_dataset(f"@{listed}", str(out), client=client, progress=lambda p: seen.append(p.shards_done),
+                            **OPTIONS)
     assert dataset_files(out) == reference
     assert seen == list(range(1, 15))
     assert len({t["worker"] for t in tasks.data}) == 2  # both did some
