@@ -4,6 +4,7 @@ client, and a shard that cannot be written."""
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -252,3 +253,42 @@ def test_a_shard_that_keeps_killing_its_worker_stops_the_run_naming_the_shard(in
     assert failed.value.shard == 4 and isinstance(failed.value.cause, distributed.KilledWorker)
     assert str(failed.value).startswith("shard 4 (units 12-14) failed on every try (KilledWorker")
     assert not (tmp_path / "out" / "manifest.jsonl").exists()
+
+
+def test_a_deployment_of_dask_scheduler_and_dask_worker_commands_writes_the_same_bytes(inputs, reference, tmp_path):
+    """What docs/distributed.md tells a user to run on N machines, here on one, on 127.0.0.1."""
+    dask_command = shutil.which("dask")
+    if dask_command is None:
+        pytest.skip("the dask command is not installed")
+    scheduler_file = tmp_path / "scheduler.json"
+    loopback = ["--host", "127.0.0.1", "--dashboard-address", "127.0.0.1:0"]
+    logs = open(tmp_path / "dask.log", "wb")
+    scheduler = subprocess.Popen([sys.executable, dask_command, "scheduler", *loopback, "--port", "0",
+                                  "--scheduler-file", str(scheduler_file)], stdout=logs, stderr=logs)
+    workers = None
+    try:
+        deadline = time.monotonic() + TIMEOUT
+        while not scheduler_file.exists():
+            assert time.monotonic() < deadline and scheduler.poll() is None, "the scheduler did not start"
+            time.sleep(0.1)
+        workers = subprocess.Popen([sys.executable, dask_command, "worker", *loopback, "--nworkers", "2",
+                                    "--nthreads", "1", "--scheduler-file", str(scheduler_file)], stdout=logs, stderr=logs,
+                                   cwd=tmp_path)  # not the client's working directory
+        with distributed.Client(scheduler_file=str(scheduler_file), timeout=TIMEOUT) as client:
+            client.wait_for_workers(2, timeout=TIMEOUT)
+            address = client.scheduler.address
+        out = tmp_path / "out"
+        r = subprocess.run([sys.executable, "-m", "pmtok.dask", *inputs, "--out", str(out), "--scheduler", address,
+                            *CLI_OPTIONS, "--json"], capture_output=True, timeout=TIMEOUT)
+        assert r.returncode == 2, r.stderr.decode()
+        assert dataset_files(out) == reference
+    finally:
+        for process in (workers, scheduler):
+            if process is not None:
+                process.terminate()
+                try:
+                    process.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
+        logs.close()
