@@ -28,6 +28,10 @@ import distributed
 from . import _pmtok
 from .errors import InvalidArgumentError, PmtokError
 
+# Shard tasks submitted ahead of the results: per worker thread, and at least.
+_IN_FLIGHT_PER_THREAD = 4
+_MIN_IN_FLIGHT = 8
+
 __all__ = ["build_dataset", "local_cluster", "ShardFailedError", "Progress", "main"]
 
 
@@ -158,17 +162,32 @@ def build_dataset(
     with _client_for(client, n_workers) as c:
         state = Progress(len(shards), sum(len(units) for _, units in shards))  # rates from here, not the start-up
         run = uuid.uuid4().hex[:8]  # fresh keys: a rerun never meets the tasks of a run that died
-        futures = {
-            c.submit(_build_shard, out, index, units, options, _pmtok.__version__, key=f"pmtok-shard-{index:05d}-{run}",
-                     retries=retries): (index, units)
-            for index, units in shards
-        }
+        waiting = iter(shards)
+        futures = {}  # in flight: future -> (index, units)
+        completed = distributed.as_completed()
+
+        def submit_more():
+            # A window of tasks, not the whole unit list: the scheduler holds a few shards per thread
+            # (10M inputs would be gigabytes there), and workers that join later still get work.
+            threads = sum(w["nthreads"] for w in c.scheduler_info()["workers"].values())
+            while len(futures) < max(_MIN_IN_FLIGHT, _IN_FLIGHT_PER_THREAD * threads):
+                index, units = next(waiting, (None, None))
+                if index is None:
+                    return
+                future = c.submit(_build_shard, out, index, units, options, _pmtok.__version__,
+                                  key=f"pmtok-shard-{index:05d}-{run}", retries=retries)
+                futures[future] = (index, units)
+                completed.add(future)
+
         try:
-            for future in distributed.as_completed(futures):
-                index, units = futures[future]
+            submit_more()
+            for future in completed:
+                index, units = futures.pop(future)
                 if future.status != "finished":
                     raise ShardFailedError(index, index * shard_size, units, future.exception())
                 shard = future.result()
+                future.release()
+                submit_more()
                 state.shards_done += 1
                 state.units_done += shard["units"]
                 state.work_seconds += shard["seconds"]

@@ -113,12 +113,18 @@ def test_two_workers_write_the_same_bytes_from_a_list_file(inputs, reference, cl
     listed = tmp_path / "inputs.txt"  # the same paths, one per line, as `@inputs.txt`
     listed.write_text("".join(path + "\n" for path in pmtok.expand_inputs(inputs)))
     out = tmp_path / "out"
-    seen = []
+    seen, held = [], []
+
+    def progress(p):
+        seen.append(p.shards_done)
+        held.append(client.run_on_scheduler(lambda dask_scheduler: sum(
+            str(key).startswith("pmtok-shard-") for key in dask_scheduler.tasks)))
+
     with distributed.get_task_stream(client) as tasks:
-        pdask.build_dataset(f"@{listed}", str(out), client=client, progress=lambda p: seen.append(p.shards_done),
-                            **OPTIONS)
+        pdask.build_dataset(f"@{listed}", str(out), client=client, progress=progress, **OPTIONS)
     assert dataset_files(out) == reference
     assert seen == list(range(1, 15))
+    assert max(held) <= 8 < 14  # a window of shards in the scheduler, never the whole list
     assert len({t["worker"] for t in tasks.data}) == 2  # both did some
 
 
