@@ -33,6 +33,7 @@ from ._pmtok import (
     build_dataset_shard,
     content_hash,
     dataset_shards,
+    dataset_summary_text,
     decode,
     dequantize,
     encode,
@@ -88,5 +89,5 @@ __all__ = [
     "ParseError", "UnsupportedError", "InvalidArgumentError", "InvalidSequenceError", "MeshRejected",
     "PAD", "BOS", "EOS", "SEP", "NIL", "COORD_OFFSET",
     # build_dataset in steps, for a scheduler (pmtok.dask)
-    "DatasetOptions", "dataset_shards", "open_dataset", "build_dataset_shard", "finish_dataset",
+    "DatasetOptions", "dataset_shards", "open_dataset", "build_dataset_shard", "finish_dataset", "dataset_summary_text",
 ]

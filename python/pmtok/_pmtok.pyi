@@ -1,6 +1,6 @@
 """Type stubs of pmtok's C++ core (pmtok._pmtok); import pmtok, which re-exports these."""
 
-from typing import Callable, Iterable, Optional, Sequence, Tuple, Union
+from typing import Callable, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -118,6 +118,28 @@ def build_dataset(inputs: Sequence[str], out: str, *, bins: int = 128, engine: s
                   max_tokens: int = 0, shard_size: int = 1000, variants: int = 1, seed: int = 0, repair: bool = False,
                   repair_max: float = 0.05, verify: bool = False, jobs: int = 1,
                   progress: Optional[Callable[[int, int], None]] = None) -> dict: ...
+class DatasetOptions:
+    bins: int
+    engine: str
+    max_faces: int
+    max_tokens: int
+    shard_size: int
+    variants: int
+    seed: int
+    repair: bool
+    repair_max: float
+    verify: bool
+    jobs: int
+    def __init__(self, *, bins: int = 128, engine: str = "fast", max_faces: int = 0, max_tokens: int = 0,
+                 shard_size: int = 1000, variants: int = 1, seed: int = 0, repair: bool = False,
+                 repair_max: float = 0.05, verify: bool = False, jobs: int = 1) -> None: ...
+
+def dataset_shards(inputs: Sequence[str], options: DatasetOptions) -> List[Tuple[int, List[Tuple[str, int]]]]: ...
+def open_dataset(inputs: Sequence[str], out: str, options: DatasetOptions) -> None: ...
+def build_dataset_shard(out: str, index: int, units: Sequence[Tuple[str, int]], options: DatasetOptions) -> dict: ...
+def finish_dataset(inputs: Sequence[str], out: str, options: DatasetOptions, *, seconds: float = 0.0,
+                   shards_reused: int = 0) -> dict: ...
+def dataset_summary_text(summary: dict, out: str) -> str: ...
 def read_token_file(path: str, bins: int = 128) -> Tuple[Tokens, dict]: ...
 def write_token_file(path: str, tokens: ArrayLike, *, bins: int = 128, format: str = "", source: str = "",
                      engine: str = "fast") -> None: ...
