@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import ctypes
 import json
 import os
 import sys
@@ -88,9 +89,31 @@ def _print_progress(p: Progress) -> None:
     print("\r" + p.line(), end=end, file=sys.stderr, flush=True)
 
 
+def _unfreeze_malloc() -> None:
+    """Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also freezes glibc's mmap
+    threshold at 128 KiB: every large buffer of the encoder is then a fresh mmap, faulted in page by
+    page (on the dev corpus 5x the page faults, 3x the system time). Set the thresholds glibc's own
+    would grow to, once per worker process."""
+    global _malloc_unfrozen
+    if _malloc_unfrozen or "MALLOC_TRIM_THRESHOLD_" not in os.environ or not sys.platform.startswith("linux"):
+        return
+    _malloc_unfrozen = True
+    try:
+        libc = ctypes.CDLL(None)
+        libc.mallopt(_M_MMAP_THRESHOLD, 32 << 20)  # glibc's largest dynamic mmap threshold
+        libc.mallopt(_M_TRIM_THRESHOLD, 64 << 20)  # twice it, as glibc keeps them
+    except (OSError, AttributeError):  # not glibc
+        pass
+
+
+_malloc_unfrozen = False
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # <malloc.h>
+
+
 def _build_shard(out: str, index: int, units: List[Tuple[str, int]], options: "_pmtok.DatasetOptions",
                  version: str) -> dict:
     """The task: runs on a worker."""
+    _unfreeze_malloc()
     if _pmtok.__version__ != version:  # its sequences could differ from the client's (run.json's) version
         raise RuntimeError(f"this worker has pmtok {_pmtok.__version__}, the client {version}")
     return _pmtok.build_dataset_shard(out, index, units, options)
