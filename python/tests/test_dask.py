@@ -125,6 +125,12 @@ def test_two_workers_write_the_same_bytes_from_a_list_file(inputs, reference, cl
     assert dataset_files(out) == reference
     assert seen == list(range(1, 15))
     assert max(held) <= 8 < 14  # a window of shards in the scheduler, never the whole list
+    # Dask's MALLOC_TRIM_THRESHOLD_ is there, and the workers that ran shards set malloc's thresholds back.
+    def malloc_state():
+        import pmtok.dask
+        return "MALLOC_TRIM_THRESHOLD_" in os.environ, pmtok.dask._malloc_unfrozen
+
+    assert set(client.run(malloc_state).values()) == {(True, True)}
     assert len({t["worker"] for t in tasks.data}) == 2  # both did some
 
 
