@@ -343,3 +343,44 @@ TEST_F(Dataset, AMeshThatRunsOutOfMemoryIsAnErrorLineAndTheRunGoesOn) {
     EXPECT_EQ(lines[1]["status"], "ok");
 }
 #endif
+
+// What repair did is in each manifest line and summed in summary.json; run.json records the method.
+TEST_F(Dataset, RepairIsReportedPerUnitAndInTheSummary) {
+    for (RepairMethod method : {RepairMethod::cut, RepairMethod::remove}) {
+        DatasetOptions o = options();
+        o.repair = true;
+        o.repair_method = method;
+        o.repair_max = 0.5;
+        const fs::path out = root / to_string(method);
+        const DatasetSummary s = build_dataset(inputs, out.string(), o);
+        size_t removed = 0, cut = 0, moved = 0, farthest = 0;
+        for (const Json& line : manifest(out)) {
+            if (!line.contains("repair_removed")) continue;  // not read or not prepared
+            removed += line["repair_removed"].get<size_t>();
+            cut += line["repair_vertices_cut"].get<size_t>();
+            moved += line["repair_copies_moved"].get<size_t>();
+            farthest = std::max(farthest, line["repair_max_displacement"].get<size_t>());
+        }
+        if (method == RepairMethod::cut) {
+            EXPECT_GT(cut, 0u);  // the Moebius strip is cut open
+            EXPECT_EQ(removed, 0u);
+            EXPECT_GE(farthest, 1u);
+        } else {
+            EXPECT_EQ(cut, 0u);
+            EXPECT_GT(removed, 0u);
+        }
+        EXPECT_EQ(s.repair_vertices_cut, cut);
+        EXPECT_EQ(s.repair_faces_removed, removed);
+        const Json summary = Json::parse(slurp(out / "summary.json"));
+        EXPECT_EQ(summary["repair"]["method"], to_string(method));
+        EXPECT_EQ(summary["repair"]["vertices_cut"], cut);
+        EXPECT_EQ(summary["repair"]["faces_removed"], removed);
+        EXPECT_EQ(summary["repair"]["copies_moved"], moved);
+        EXPECT_EQ(summary["repair"]["max_displacement"], farthest);
+        EXPECT_EQ(Json::parse(slurp(out / "run.json"))["repair_method"], to_string(method));
+    }
+    // Without repair the lines carry no repair counts and the summary no repair block.
+    build_dataset(inputs, (root / "plain").string(), options());
+    for (const Json& line : manifest(root / "plain")) EXPECT_FALSE(line.contains("repair_vertices_cut"));
+    EXPECT_FALSE(Json::parse(slurp(root / "plain" / "summary.json")).contains("repair"));
+}

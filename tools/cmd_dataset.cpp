@@ -18,6 +18,7 @@ struct DatasetCommand {
     std::string engine = "fast";
     bool json = false;
     DatasetOptions options;
+    RepairOptions repair;
 };
 
 void parse_slice(const std::string& text, DatasetOptions& o) {
@@ -31,6 +32,10 @@ void parse_slice(const std::string& text, DatasetOptions& o) {
 int run_dataset(DatasetCommand& c) {
     if (!c.slice.empty()) parse_slice(c.slice, c.options);
     c.options.engine = engine_from_string(c.engine);
+    const EncodeOptions repair = with_repair({}, c.repair);  // the one place the flag is read
+    c.options.repair = repair.repair;
+    c.options.repair_method = repair.repair_method;
+    c.options.repair_max = repair.repair_max;
     std::vector<std::string> paths;
     for (const InputPath& in : expand_mesh_inputs(c.inputs)) paths.push_back(in.path);  // unreadable ones become error lines
     Progress progress(((paths.size() + c.options.slices - 1 - c.options.slice) / c.options.slices) * c.options.variants);
@@ -85,10 +90,7 @@ Command add_dataset(CLI::App& parent) {
         ->check(CLI::Range(1u, 1000u))
         ->capture_default_str();
     app->add_option("--seed", o.seed, "Augmentation seed")->capture_default_str();
-    app->add_flag("--repair", o.repair, "Repair meshes cleaning rejects by the default method, cut (docs/format.md 2.1)");
-    app->add_option("--repair-max", o.repair_max, "Largest share of faces a repair may remove")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
+    add_repair_options(*app, c->repair);
     app->add_flag("--verify", o.verify, "Decode every sequence and check it before writing");
     app->add_flag("--json", c->json, "Print the summary as one JSON object");
     app->add_option("--stop-after-shards", o.stop_after_shards, "Testing: stop as if killed after N new shards")

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pmtok/io.hpp"
+#include "pmtok/prepare.hpp"
 #include "pmtok/progressive.hpp"
 
 namespace pmtok {
@@ -28,6 +29,7 @@ struct DatasetOptions {
     uint32_t variants = 1;        // augmented variants per input; variant 0 is the original mesh
     uint64_t seed = 0;            // augmentation seed
     bool repair = false;
+    RepairMethod repair_method = RepairMethod::cut;  // with repair (docs/format.md 2.1)
     double repair_max = 0.05;
     bool verify = false;          // decode every sequence and check it before writing
     unsigned jobs = 1;
@@ -45,6 +47,10 @@ struct DatasetSummary {
     std::map<std::string, size_t> reasons;   // rejection and error reasons
     size_t shards = 0, shards_reused = 0;
     size_t sequences = 0, tokens = 0, faces = 0, truncated = 0;
+    // What repair did over the units (with DatasetOptions::repair): faces removed, copies of
+    // positions made, copies moved (farther than one cell), the largest move in cells.
+    size_t repair_faces_removed = 0, repair_vertices_cut = 0, repair_copies_moved = 0, repair_copies_moved_far = 0;
+    size_t repair_max_displacement = 0;
     double seconds = 0;
     bool interrupted = false;                // stop_after_shards took effect
 };

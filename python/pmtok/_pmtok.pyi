@@ -126,12 +126,12 @@ class DatasetOptions:
     shard_size: int
     variants: int
     seed: int
-    repair: bool
+    repair: Union[bool, str]
     repair_max: float
     verify: bool
     jobs: int
     def __init__(self, *, bins: int = 128, engine: str = "fast", max_faces: int = 0, max_tokens: int = 0,
-                 shard_size: int = 1000, variants: int = 1, seed: int = 0, repair: bool = False,
+                 shard_size: int = 1000, variants: int = 1, seed: int = 0, repair: Union[bool, str] = False,
                  repair_max: float = 0.05, verify: bool = False, jobs: int = 1) -> None: ...
 
 def dataset_shards(inputs: Sequence[str], options: DatasetOptions) -> List[Tuple[int, List[Tuple[str, int]]]]: ...

@@ -150,7 +150,7 @@ def build_dataset(
     max_tokens: int = 0,
     augment: int = 1,
     seed: int = 0,
-    repair: bool = False,
+    repair: Union[bool, str] = False,
     repair_max: float = 0.05,
     verify: bool = False,
     n_workers: Optional[int] = None,
@@ -247,7 +247,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--max-tokens", type=int, default=0, help="Truncate sequences to this length (0: no limit)")
     ap.add_argument("--augment", type=int, default=1, help="Variants per input; variant 0 is the original (default 1)")
     ap.add_argument("--seed", type=int, default=0, help="Augmentation seed (default 0)")
-    ap.add_argument("--repair", action="store_true", help="Remove the fewest faces needed to make meshes usable")
+    ap.add_argument("--repair", nargs="?", const="cut", default=False, choices=["cut", "remove"],
+                    help="Repair meshes cleaning rejects: cut (the default) or remove, as pmtok dataset --repair")
     ap.add_argument("--repair-max", type=float, default=0.05, help="Largest share of faces a repair may remove")
     ap.add_argument("--verify", action="store_true", help="Decode every sequence and check it before writing")
     ap.add_argument("--retries", type=int, default=2, help="Retries of a shard whose task raised (default 2)")

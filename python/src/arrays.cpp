@@ -146,6 +146,16 @@ QuantizedMesh to_quantized_mesh(const py::handle& grid_vertices, const py::handl
     return q;
 }
 
+void set_repair(bool& on, RepairMethod& method, const py::object& repair) {
+    if (repair.is_none() || py::isinstance<py::bool_>(repair)) {
+        on = !repair.is_none() && repair.cast<bool>();
+        return;
+    }
+    if (!py::isinstance<py::str>(repair) || !parse_repair_method(repair.cast<std::string>(), method))
+        throw py::value_error("repair: expected True, False, 'cut' or 'remove', got " + std::string(py::repr(repair)));
+    on = true;
+}
+
 py::dict to_dict(const std::vector<Field>& fields) {
     py::dict d;
     for (const Field& f : fields) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pmtok/prepare.hpp"
 #include "pmtok/progressive.hpp"
 #include "pmtok/tokens.hpp"
 #include "pmtok/types.hpp"
@@ -33,6 +34,10 @@ py::array_t<uint16_t> from_tokens(const std::vector<Token>& tokens);
 // (grid_vertices, faces)
 py::tuple mesh_tuple(const QuantizedMesh& mesh);
 QuantizedMesh to_quantized_mesh(const py::handle& grid_vertices, const py::handle& faces, uint32_t bins);
+
+// repair=False/None (off), True (the default method, cut), or a method name ("cut", "remove");
+// ValueError otherwise.
+void set_repair(bool& on, RepairMethod& method, const py::object& repair);
 
 // A report's fields as a dict (counts as int, ratios as float).
 py::dict to_dict(const std::vector<Field>& fields);

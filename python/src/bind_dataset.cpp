@@ -23,6 +23,13 @@ py::dict summary_dict(const DatasetSummary& s) {
     d["tokens"] = s.tokens;
     d["faces"] = s.faces;
     d["truncated"] = s.truncated;
+    py::dict repair;
+    repair["faces_removed"] = s.repair_faces_removed;
+    repair["vertices_cut"] = s.repair_vertices_cut;
+    repair["copies_moved"] = s.repair_copies_moved;
+    repair["copies_moved_far"] = s.repair_copies_moved_far;
+    repair["max_displacement"] = s.repair_max_displacement;
+    d["repair"] = repair;
     d["seconds"] = s.seconds;
     d["interrupted"] = s.interrupted;
     return d;
@@ -45,8 +52,8 @@ DatasetSummary summary_from_dict(const py::dict& d) {
 }
 
 DatasetOptions dataset_options(uint32_t bins, const std::string& engine, size_t max_faces, size_t max_tokens,
-                               size_t shard_size, uint32_t variants, uint64_t seed, bool repair, double repair_max,
-                               bool verify, unsigned jobs) {
+                               size_t shard_size, uint32_t variants, uint64_t seed, const py::object& repair,
+                               double repair_max, bool verify, unsigned jobs) {
     DatasetOptions o;
     o.bins = bins;
     o.engine = engine_from_string(engine);
@@ -55,7 +62,7 @@ DatasetOptions dataset_options(uint32_t bins, const std::string& engine, size_t 
     o.shard_size = shard_size;
     o.variants = variants;
     o.seed = seed;
-    o.repair = repair;
+    set_repair(o.repair, o.repair_method, repair);
     o.repair_max = repair_max;
     o.verify = verify;
     o.jobs = jobs;
@@ -95,28 +102,35 @@ threads one shard uses.)doc")
         .def_readwrite("shard_size", &DatasetOptions::shard_size)
         .def_readwrite("variants", &DatasetOptions::variants)
         .def_readwrite("seed", &DatasetOptions::seed)
-        .def_readwrite("repair", &DatasetOptions::repair)
+        .def_property(
+            "repair", [](const DatasetOptions& o) -> py::object {
+                return o.repair ? py::object(py::str(to_string(o.repair_method))) : py::object(py::bool_(false));
+            },
+            [](DatasetOptions& o, const py::object& repair) { set_repair(o.repair, o.repair_method, repair); },
+            "False, or the repair method ('cut' or 'remove'); True sets 'cut'.")
         .def_readwrite("repair_max", &DatasetOptions::repair_max)
         .def_readwrite("verify", &DatasetOptions::verify)
         .def_readwrite("jobs", &DatasetOptions::jobs)
         .def(py::pickle(
             [](const DatasetOptions& o) {
                 return py::make_tuple(o.bins, std::string(to_string(o.engine)), o.max_faces, o.max_tokens, o.shard_size,
-                                      o.variants, o.seed, o.repair, o.repair_max, o.verify, o.jobs);
+                                      o.variants, o.seed,
+                                      o.repair ? py::object(py::str(to_string(o.repair_method))) : py::object(py::bool_(false)),
+                                      o.repair_max, o.verify, o.jobs);
             },
             [](const py::tuple& t) {
                 if (t.size() != 11) throw py::value_error("DatasetOptions: unexpected pickled state");
                 return dataset_options(t[0].cast<uint32_t>(), t[1].cast<std::string>(), t[2].cast<size_t>(),
                                        t[3].cast<size_t>(), t[4].cast<size_t>(), t[5].cast<uint32_t>(),
-                                       t[6].cast<uint64_t>(), t[7].cast<bool>(), t[8].cast<double>(), t[9].cast<bool>(),
+                                       t[6].cast<uint64_t>(), t[7], t[8].cast<double>(), t[9].cast<bool>(),
                                        t[10].cast<unsigned>());
             }));
 
     m.def(
         "build_dataset",
         [](const std::vector<std::string>& inputs, const std::string& out, uint32_t bins, const std::string& engine,
-           size_t max_faces, size_t max_tokens, size_t shard_size, uint32_t variants, uint64_t seed, bool repair,
-           double repair_max, bool verify, unsigned jobs,
+           size_t max_faces, size_t max_tokens, size_t shard_size, uint32_t variants, uint64_t seed,
+           const py::object& repair, double repair_max, bool verify, unsigned jobs,
            const std::function<void(size_t, size_t)>& progress) {
             const DatasetOptions o = dataset_options(bins, engine, max_faces, max_tokens, shard_size, variants, seed,
                                                      repair, repair_max, verify, jobs);

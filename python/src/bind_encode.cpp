@@ -25,17 +25,6 @@ struct PyEncodeResult {
     std::string engine;
 };
 
-// repair=False/None (off), True (the default method, cut), or a method name ("cut", "remove").
-void set_repair(bool& on, RepairMethod& method, const py::object& repair) {
-    if (repair.is_none() || py::isinstance<py::bool_>(repair)) {
-        on = !repair.is_none() && repair.cast<bool>();
-        return;
-    }
-    if (!py::isinstance<py::str>(repair) || !parse_repair_method(repair.cast<std::string>(), method))
-        throw py::value_error("repair: expected True, False, 'cut' or 'remove', got " + std::string(py::repr(repair)));
-    on = true;
-}
-
 Augmentation to_augmentation(const py::object& a) {
     if (a.is_none()) return {};
     return a.cast<Augmentation>();

@@ -171,3 +171,15 @@ def test_two_threads_encode_at_once_and_the_gil_is_released():
     t.join()
     # Had the encode held the GIL, the counting thread could not have run during it.
     assert during > 100_000
+
+
+def test_dataset_repair_methods_and_their_report(tmp_path):
+    inputs = [str(DATA / "teapot.obj")]
+    cut = pmtok.build_dataset(inputs, str(tmp_path / "cut"), repair=True)
+    removed = pmtok.build_dataset(inputs, str(tmp_path / "remove"), repair="remove")
+    assert cut["status"] == removed["status"] == {"ok": 1}
+    assert cut["repair"]["vertices_cut"] > 0 and cut["repair"]["faces_removed"] == 0
+    assert removed["repair"]["faces_removed"] > 0 and removed["repair"]["vertices_cut"] == 0
+    assert pmtok.DatasetOptions(repair=True).repair == "cut" and pmtok.DatasetOptions().repair is False
+    with pytest.raises(ValueError, match="repair: expected"):
+        pmtok.DatasetOptions(repair="glue")

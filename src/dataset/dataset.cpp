@@ -75,6 +75,7 @@ UnitResult process(const std::string& path, uint32_t variant, const DatasetOptio
     eo.engine = o.engine;
     eo.max_tokens = o.max_tokens;
     eo.repair = o.repair;
+    eo.repair_method = o.repair_method;
     eo.repair_max = o.repair_max;
     CheckOptions check;
     check.verify = o.verify;
@@ -91,7 +92,16 @@ UnitResult process(const std::string& path, uint32_t variant, const DatasetOptio
     j["variant"] = variant;
     if (c.stage >= Stage::hashed) j["hash"] = hex(c.content_hash);
     if (c.stage >= Stage::read) j["faces_read"] = c.faces_read;
-    if (c.stage >= Stage::prepared) j["repair_removed"] = c.result.prepared.report.faces_removed_by_repair;
+    if (c.stage >= Stage::prepared) {
+        const CleanReport& r = c.result.prepared.report;
+        j["repair_removed"] = r.faces_removed_by_repair;
+        if (o.repair) {  // what the cut did; datasets made without repair keep their lines as they were
+            j["repair_vertices_cut"] = r.vertices_cut;
+            j["repair_copies_moved"] = r.copies_moved;
+            j["repair_copies_moved_far"] = r.copies_moved_far;
+            j["repair_max_displacement"] = r.max_displacement;
+        }
+    }
     if (c.stage >= Stage::serialized && c.outcome != Outcome::error) {
         const SequenceStats& st = c.result.stats;
         j["faces"] = st.faces;
@@ -134,6 +144,7 @@ Json run_identity(const std::vector<std::string>& inputs, const DatasetOptions& 
     j["variants"] = o.variants;
     j["seed"] = o.seed;
     j["repair"] = o.repair;
+    j["repair_method"] = to_string(o.repair_method);
     j["repair_max"] = o.repair_max;
     j["verify"] = o.verify;
     return j;
@@ -143,6 +154,13 @@ void count(DatasetSummary& s, const Json& line) {
     ++s.units;
     const std::string status = line["status"];
     ++s.status[status];
+    if (line.contains("repair_removed")) s.repair_faces_removed += line["repair_removed"].get<size_t>();
+    if (line.contains("repair_vertices_cut")) {
+        s.repair_vertices_cut += line["repair_vertices_cut"].get<size_t>();
+        s.repair_copies_moved += line["repair_copies_moved"].get<size_t>();
+        s.repair_copies_moved_far += line["repair_copies_moved_far"].get<size_t>();
+        s.repair_max_displacement = std::max(s.repair_max_displacement, line["repair_max_displacement"].get<size_t>());
+    }
     if (status != "ok") {
         ++s.reasons[line["reason"].get<std::string>()];
         return;
@@ -177,6 +195,11 @@ void add(DatasetSummary& run, const DatasetSummary& shard) {
     run.tokens += shard.tokens;
     run.faces += shard.faces;
     run.truncated += shard.truncated;
+    run.repair_faces_removed += shard.repair_faces_removed;
+    run.repair_vertices_cut += shard.repair_vertices_cut;
+    run.repair_copies_moved += shard.repair_copies_moved;
+    run.repair_copies_moved_far += shard.repair_copies_moved_far;
+    run.repair_max_displacement = std::max(run.repair_max_displacement, shard.repair_max_displacement);
 }
 
 size_t slice_units(size_t inputs, const DatasetOptions& o) {
@@ -325,6 +348,13 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
     s["tokens"] = summary.tokens;
     s["faces"] = summary.faces;
     s["truncated"] = summary.truncated;
+    if (o.repair)
+        s["repair"] = {{"method", to_string(o.repair_method)},
+                       {"faces_removed", summary.repair_faces_removed},
+                       {"vertices_cut", summary.repair_vertices_cut},
+                       {"copies_moved", summary.repair_copies_moved},
+                       {"copies_moved_far", summary.repair_copies_moved_far},
+                       {"max_displacement", summary.repair_max_displacement}};
     s["compression"] = summary.faces ? double(summary.tokens) / (9.0 * double(summary.faces)) : 0.0;
     // The only part that differs between identical runs.
     s["timing"] = {{"seconds", summary.seconds},
