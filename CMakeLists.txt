@@ -14,6 +14,11 @@ option(PMTOK_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(PMTOK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PMTOK_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)
 option(PMTOK_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies ASan and UBSan)" OFF)
+option(PMTOK_WERROR "Treat warnings as errors (CI turns it on)" OFF)
+set(PMTOK_WARNINGS -Wall -Wextra -Wshadow)
+if(PMTOK_WERROR)
+  list(APPEND PMTOK_WARNINGS -Werror)
+endif()
 if(PMTOK_BUILD_TESTS)
   enable_testing()  # before any directory adds a test (python/ adds the pytest suite)
 endif()
@@ -46,7 +51,7 @@ target_compile_features(pmtok PUBLIC cxx_std_17)
 # Token sequences must not depend on the build (docs/format.md, "Determinism"): no fused
 # multiply-adds the source does not write. After CMAKE_CXX_FLAGS on the command line, so it wins;
 # src/util/fp.hpp also refuses -ffast-math and rounds its products whatever this says.
-target_compile_options(pmtok PRIVATE -Wall -Wextra -ffp-contract=off)
+target_compile_options(pmtok PRIVATE ${PMTOK_WARNINGS} -ffp-contract=off)
 target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL_DISABLE_GMP=1)
 target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen nlohmann_json::nlohmann_json
                       Threads::Threads)
@@ -61,7 +66,7 @@ find_package(CLI11 REQUIRED)
 file(GLOB PMTOK_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 add_executable(pmtok_cli ${PMTOK_TOOL_SOURCES})
 set_target_properties(pmtok_cli PROPERTIES OUTPUT_NAME pmtok)
-target_compile_options(pmtok_cli PRIVATE -Wall -Wextra)
+target_compile_options(pmtok_cli PRIVATE ${PMTOK_WARNINGS})
 target_link_libraries(pmtok_cli PRIVATE pmtok CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 
 # ---- install and package config ----------------------------------------------------------------

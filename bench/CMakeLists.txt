@@ -9,10 +9,10 @@ add_library(pmtok_bench_cases STATIC cases.cpp)
 # The generators live in tests/generators.hpp, included as "tests/generators.hpp".
 target_include_directories(pmtok_bench_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(pmtok_bench_cases PUBLIC pmtok)
-target_compile_options(pmtok_bench_cases PRIVATE -Wall -Wextra)
+target_compile_options(pmtok_bench_cases PRIVATE ${PMTOK_WARNINGS})
 
 add_executable(pmtok_bench bench_pmtok.cpp peers.cpp latency.cpp)
-target_compile_options(pmtok_bench PRIVATE -Wall -Wextra)
+target_compile_options(pmtok_bench PRIVATE ${PMTOK_WARNINGS})
 # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's 4x4 matrices (CGAL's quadrics) and
 # OpenMesh's PropertyT::push_back, both in system headers (as for src/progressive/simplify_cgal.cpp).
 set_source_files_properties(peers.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -24,5 +24,5 @@ target_link_libraries(pmtok_bench PRIVATE pmtok_bench_cases pmtok benchmark::ben
                       OpenMeshCore OpenMeshTools meshoptimizer::meshoptimizer Threads::Threads)
 
 add_executable(pmtok_bench_memory memory.cpp)
-target_compile_options(pmtok_bench_memory PRIVATE -Wall -Wextra)
+target_compile_options(pmtok_bench_memory PRIVATE ${PMTOK_WARNINGS})
 target_link_libraries(pmtok_bench_memory PRIVATE pmtok_bench_cases pmtok)

@@ -6,7 +6,7 @@ file(GLOB PMTOK_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 pybind11_add_module(pmtok_python NO_EXTRAS ${PMTOK_PYTHON_SOURCES})  # no LTO: the link stays quick
 set_target_properties(pmtok_python PROPERTIES OUTPUT_NAME _pmtok
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/pmtok)
-target_compile_options(pmtok_python PRIVATE -Wall -Wextra)
+target_compile_options(pmtok_python PRIVATE ${PMTOK_WARNINGS})
 target_link_libraries(pmtok_python PRIVATE pmtok::pmtok)
 
 # The pure-Python part, copied next to the extension so the build tree is the package.

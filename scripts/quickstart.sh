@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+# PMTOK_CMAKE_ARGS adds configure options (CI: -DPMTOK_WERROR=ON).
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${PMTOK_CMAKE_ARGS:-}
 cmake --build build -j "$(nproc)"
 mkdir -p out
 ./build/pmtok encode data/bunny.obj -o out/bunny.tokens.json

@@ -3,7 +3,7 @@ find_package(OpenMesh REQUIRED CONFIG)
 
 file(GLOB PMTOK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pmtok_tests ${PMTOK_TEST_SOURCES})
-target_compile_options(pmtok_tests PRIVATE -Wall -Wextra)
+target_compile_options(pmtok_tests PRIVATE ${PMTOK_WARNINGS})
 target_include_directories(pmtok_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(pmtok_tests PRIVATE
   PMTOK_DATA_DIR="${CMAKE_SOURCE_DIR}/data"

@@ -128,7 +128,7 @@ TEST_P(BothEngines, ReportCountsTheCollapsesAndTimesThePhasesWithinTheCall) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, BothEngines, ::testing::Values(Engine::fast, Engine::cgal),
-                         [](const auto& info) { return std::string(to_string(info.param)); });
+                         [](const auto& p) { return std::string(to_string(p.param)); });
 
 TEST(Engine, NamesRoundTrip) {
     EXPECT_EQ(engine_from_string("fast"), Engine::fast);

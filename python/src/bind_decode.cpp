@@ -212,9 +212,9 @@ allows only <pad>.)doc")
                 py::object out = py::none();
                 uint8_t* mask_data = nullptr;
                 if (!mask.is_none()) {
-                    py::array_t<bool> m = mask_out(mask, b.size(), b.vocabulary().size());
-                    mask_data = reinterpret_cast<uint8_t*>(m.mutable_data());
-                    out = m;
+                    py::array_t<bool> filled = mask_out(mask, b.size(), b.vocabulary().size());
+                    mask_data = reinterpret_cast<uint8_t*>(filled.mutable_data());
+                    out = filled;
                 }
                 {
                     py::gil_scoped_release release;
