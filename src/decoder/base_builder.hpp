@@ -2,6 +2,7 @@
 // be finished.
 #pragma once
 
+#include "util/no_index.hpp"
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -14,7 +15,7 @@ namespace pmtok {
 
 class BaseBuilder {
 public:
-    static constexpr uint32_t kNil = ~uint32_t(0);
+    static constexpr uint32_t kNil = kNoIndex;
     enum class Verdict { ok, degenerate, edge_conflict, blocked };
 
     // strict: M0 must stay an oriented manifold after every face (the decoder's token-budget mode):

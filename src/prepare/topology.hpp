@@ -2,6 +2,7 @@
 // runs from faces[f][corner] to faces[f][(corner + 1) % 3].
 #pragma once
 
+#include "util/no_index.hpp"
 #include <array>
 #include <cstdint>
 #include <string>
@@ -11,7 +12,7 @@
 
 namespace pmtok::topology {
 
-constexpr uint32_t kNone = ~uint32_t(0);
+constexpr uint32_t kNone = kNoIndex;
 
 struct Adjacency {
     std::vector<uint32_t> opposite;  // per half-edge: the other half-edge on its edge, or kNone

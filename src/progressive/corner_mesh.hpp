@@ -4,6 +4,7 @@
 // Surface_mesh; a face's three corners share a cache line or two.
 #pragma once
 
+#include "util/no_index.hpp"
 #include <cstdint>
 #include <vector>
 
@@ -13,7 +14,7 @@
 namespace pmtok {
 
 struct CornerMesh {
-    static constexpr uint32_t kNone = ~uint32_t(0);
+    static constexpr uint32_t kNone = kNoIndex;
 
     struct Corner {
         uint32_t vertex;    // kNone once the face is removed

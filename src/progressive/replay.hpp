@@ -2,6 +2,7 @@
 // position index, and apply/undo of vertex splits (docs/format.md gives the rule).
 #pragma once
 
+#include "util/no_index.hpp"
 #include <cstdint>
 #include <vector>
 
@@ -57,7 +58,7 @@ private:
 
 class ReplayMesh {
 public:
-    static constexpr uint32_t kNil = ~uint32_t(0);
+    static constexpr uint32_t kNil = kNoIndex;
 
     ReplayMesh() = default;
     // Precondition: `base` is a valid oriented manifold with unique positions (checked by callers).

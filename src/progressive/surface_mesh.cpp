@@ -30,7 +30,7 @@ SurfaceMesh build_surface_mesh(const QuantizedMesh& mesh) {
         sm.set_halfedge(face, h[0]);
     }
     // Close the border: each border vertex starts exactly one border halfedge (checked above).
-    std::vector<uint32_t> border_from(nv, ~uint32_t(0));
+    std::vector<uint32_t> border_from(nv, kNoIndex);
     for (HalfedgeIndex h : sm.halfedges())
         if (sm.is_border(h)) border_from[sm.source(h)] = uint32_t(h);
     for (HalfedgeIndex h : sm.halfedges()) {
@@ -44,7 +44,7 @@ SurfaceMesh build_surface_mesh(const QuantizedMesh& mesh) {
 QuantizedMesh extract_mesh(const SurfaceMesh& sm, const std::vector<GridPoint>& grid, uint32_t bins) {
     QuantizedMesh out;
     out.bins = bins;
-    std::vector<uint32_t> id(sm.num_vertices() + sm.number_of_removed_vertices(), ~uint32_t(0));
+    std::vector<uint32_t> id(sm.num_vertices() + sm.number_of_removed_vertices(), kNoIndex);
     for (VertexIndex v : sm.vertices()) {
         id[v.idx()] = uint32_t(out.positions.size());
         out.positions.push_back(grid[v.idx()]);

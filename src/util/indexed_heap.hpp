@@ -3,6 +3,7 @@
 // Ties break by id, which keeps the order deterministic.
 #pragma once
 
+#include "util/no_index.hpp"
 #include <cassert>
 #include <cstdint>
 #include <cstring>
@@ -14,7 +15,7 @@ namespace pmtok {
 
 class IndexedHeap {
 public:
-    static constexpr uint32_t kAbsent = ~uint32_t(0);
+    static constexpr uint32_t kAbsent = kNoIndex;
 
     explicit IndexedHeap(size_t ids) : slot_(ids, kAbsent) { heap_.reserve(ids); }
 
