@@ -68,15 +68,15 @@ TEST(LargeBlock, GrowingAcrossTheThresholdKeepsTheContents) {
 }
 
 TEST(LargeBlock, AnImpossibleBlockThrowsBadAlloc) {
-#if defined(__SANITIZE_ADDRESS__)
-    GTEST_SKIP() << "AddressSanitizer aborts on an impossible allocation instead of throwing";
+#if !defined(__linux__)
+    GTEST_SKIP() << "the portable path's operator new may abort under a sanitizer";
 #endif
     const size_t before = large_block::live_bytes();
     EXPECT_THROW(large_block::allocate(size_t(1) << 60), std::bad_alloc);
     EXPECT_EQ(large_block::live_bytes(), before);
 }
 
-#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__linux__)
 TEST(LargeBlock, FreedBlocksAreReusedWithinTheSpareBudget) {
     large_block::release_spares();
     EXPECT_EQ(large_block::spare_bytes(), 0u);
@@ -143,6 +143,27 @@ TEST(LargeBlock, AChildForkedWhileAnotherThreadAllocatesCanAllocate) {
 }
 #endif
 
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+#define PMTOK_UNDER_ASAN 1
+#elif defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer)
+#define PMTOK_UNDER_ASAN 1
+#endif
+#endif
+#if defined(PMTOK_UNDER_ASAN)
+// The sanitizers see pmtok's own blocks: a write past the bytes asked for, and one into a block
+// handed back (now a spare), are reported.
+TEST(LargeBlockDeathTest, OverrunsAndUsesAfterFreeAreCaught) {
+    ::testing::FLAGS_gtest_death_test_style = "threadsafe";
+    char* p = static_cast<char*>(large_block::allocate(1000));
+    p[999] = 1;  // inside: fine
+    EXPECT_DEATH(static_cast<volatile char*>(p)[1024] = 1, "use-after-poison");
+    large_block::deallocate(p, 1000);
+    EXPECT_DEATH(static_cast<volatile char*>(p)[0] = 1, "use-after-poison");
+    large_block::release_spares();
+}
+#endif
+
 TEST(LargeBlock, TheObserverSeesEveryAllocateAndDeallocate) {
     large_block::release_spares();
     g_observed = 0, g_calls = 0;
@@ -165,7 +186,7 @@ TEST(CachedMemory, AnEncodeLeavesSparesThatReleaseReturns) {
     release_cached_memory();
     EXPECT_EQ(cached_memory_bytes(), 0u);
     const ProgressiveMesh first = simplify(mesh);
-#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__linux__)
     EXPECT_GT(cached_memory_bytes(), 0u);  // the corner table, records and heap, freed at the end
 #else
     EXPECT_EQ(cached_memory_bytes(), 0u);  // no mapped blocks: operator new serves them all

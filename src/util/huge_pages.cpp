@@ -10,6 +10,13 @@
 #include <pthread.h>
 #include <sys/mman.h>
 #endif
+#if __has_include(<sanitizer/asan_interface.h>)
+#include <sanitizer/asan_interface.h>  // its poisoning macros do nothing without AddressSanitizer
+#endif
+#ifndef ASAN_POISON_MEMORY_REGION
+#define ASAN_POISON_MEMORY_REGION(addr, size) ((void)(addr), (void)(size))
+#define ASAN_UNPOISON_MEMORY_REGION(addr, size) ((void)(addr), (void)(size))
+#endif
 
 namespace pmtok::large_block {
 namespace {
@@ -27,15 +34,27 @@ void account(std::ptrdiff_t delta) {
 
 }  // namespace
 
-// AddressSanitizer cannot see overruns of blocks mapped behind its back: such builds take the
-// portable path, which allocates exactly `bytes`.
-#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__linux__)
 namespace {
 
 struct Block {
     void* p;
     size_t size;  // as mapped
 };
+
+// AddressSanitizer does not see blocks mapped behind its back, so pmtok tells it: a block is
+// poisoned while it is spare (a use after free) and beyond the bytes asked for (an overrun), so the
+// sanitizer builds test the allocator production uses.
+void lend(const Block& b, size_t bytes) {
+    ASAN_UNPOISON_MEMORY_REGION(b.p, bytes);
+    const size_t used = (bytes + 7) & ~size_t(7);  // poisoning works in 8-byte granules
+    if (used < b.size) ASAN_POISON_MEMORY_REGION(static_cast<char*>(b.p) + used, b.size - used);
+}
+void take_back(const Block& b) { ASAN_POISON_MEMORY_REGION(b.p, b.size); }
+void unmap(const Block& b) {
+    ASAN_UNPOISON_MEMORY_REGION(b.p, b.size);  // the addresses may be mapped again by anyone
+    munmap(b.p, b.size);
+}
 
 // Every mapped block, and the freed ones kept for reuse (spares). Reusing a spare touches warm
 // pages instead of faulting in fresh huge pages, which the kernel must zero: about 5 % of a
@@ -100,9 +119,10 @@ void* allocate(size_t bytes) {
         std::lock_guard<std::mutex> lock(b.mutex);
         b.in_use.push_back(got);
     } catch (...) {
-        munmap(got.p, got.size);
+        unmap(got);
         throw;
     }
+    lend(got, bytes);
     account(std::ptrdiff_t(got.size));
     return got.p;
 }
@@ -110,7 +130,7 @@ void* allocate(size_t bytes) {
 void deallocate(void* p, size_t) {
     if (!p) return;
     Blocks& b = blocks();
-    Block unmap[kMaxSpares + 1];  // deallocate() runs in destructors: no allocation here
+    Block to_unmap[kMaxSpares + 1];  // deallocate() runs in destructors: no allocation here
     size_t unmaps = 0, size = 0;
     {
         std::lock_guard<std::mutex> lock(b.mutex);
@@ -121,25 +141,26 @@ void deallocate(void* p, size_t) {
         b.in_use.erase(b.in_use.begin() + std::ptrdiff_t(i - 1));
         size = block.size;
         if (block.size > kSpareBytes) {
-            unmap[unmaps++] = block;
+            to_unmap[unmaps++] = block;
         } else {
             while (b.spare_bytes + block.size > kSpareBytes) {  // the oldest spares make room
-                unmap[unmaps++] = b.spare.front();
+                to_unmap[unmaps++] = b.spare.front();
                 b.spare_bytes -= b.spare.front().size;
                 b.spare.erase(b.spare.begin());
             }
+            take_back(block);
             b.spare.push_back(block);
             b.spare_bytes += block.size;
         }
     }
-    for (size_t i = 0; i < unmaps; ++i) munmap(unmap[i].p, unmap[i].size);
+    for (size_t i = 0; i < unmaps; ++i) unmap(to_unmap[i]);
     account(-std::ptrdiff_t(size));
 }
 
 void release_spares() {
     Blocks& b = blocks();
     std::lock_guard<std::mutex> lock(b.mutex);
-    for (const Block& u : b.spare) munmap(u.p, u.size);
+    for (const Block& u : b.spare) unmap(u);
     b.spare.clear();  // keeps the reserved capacity
     b.spare_bytes = 0;
 }
