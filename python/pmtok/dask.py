@@ -207,7 +207,8 @@ def build_dataset(
             for future in completed:
                 index, units = futures.pop(future)
                 if future.status != "finished":
-                    raise ShardFailedError(index, index * shard_size, units, future.exception())
+                    cause = future.exception() if future.status == "error" else RuntimeError(f"the task was {future.status}")
+                    raise ShardFailedError(index, index * shard_size, units, cause)
                 shard = future.result()
                 future.release()
                 submit_more()

@@ -91,6 +91,7 @@ def prefix_allowed_tokens_fn(bins=128, max_len=None):
     search, is replayed from the start) and returns exactly the ids the decoder accepts.
     """
     decoders = {}
+    pad = [_pmtok.vocabulary(bins)["pad"]]  # what a refused prefix may still be followed by
 
     def allowed(batch_id, input_ids):
         ids = [int(t) for t in (input_ids.tolist() if hasattr(input_ids, "tolist") else input_ids)]
@@ -101,10 +102,10 @@ def prefix_allowed_tokens_fn(bins=128, max_len=None):
         decoder, fed = entry
         for t in ids[len(fed):]:
             if not decoder.feed(t):
-                return [_pmtok.vocabulary(bins)["pad"]]  # nothing valid follows a refused prefix
+                return list(pad)
             fed.append(t)
         ids_allowed = np.flatnonzero(decoder.allowed()).tolist()
-        return ids_allowed if ids_allowed else [_pmtok.vocabulary(bins)["pad"]]
+        return ids_allowed if ids_allowed else list(pad)
 
     return allowed
 

@@ -256,8 +256,11 @@ def test_a_shard_that_keeps_killing_its_worker_stops_the_run_naming_the_shard(in
             if finish == "executing" and str(key).startswith("pmtok-shard-00004-"):
                 os.kill(os.getpid(), signal.SIGKILL)
 
-    # The scheduler (in this process) gives up on a task after it has killed 2 workers.
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}), \
+    # The scheduler (in this process) gives up on a task after it has killed 2 workers. Only the
+    # running task may sit on the worker (saturation 1): a shard queued behind shard 4 would die
+    # with it as often and could be the one reported.
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1,
+                          "distributed.scheduler.worker-saturation": 1.0}), \
             pdask.local_cluster(1) as cluster, distributed.Client(cluster) as client:
         client.register_worker_plugin(KillOnShard4())
         with pytest.raises(pdask.ShardFailedError) as failed:

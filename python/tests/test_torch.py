@@ -72,13 +72,17 @@ def test_prefix_allowed_tokens_fn_is_exact_and_replays_a_new_prefix():
     fn = pt.prefix_allowed_tokens_fn(bins=16)
     r = pmtok.encode(*torus(6, 4), bins=16)
     d = pmtok.Decoder(16)
-    for i in range(15):
+    m0_end = int(np.flatnonzero(r.tokens == pmtok.SEP)[0]) + 1
+    for i in range(m0_end + 1):  # through <sep>: then the mask is <eos> and M0's planes
         assert fn(0, torch.tensor(r.tokens[:i].astype(np.int64))) == np.flatnonzero(d.allowed()).tolist()
         d.feed(int(r.tokens[i]))
-    assert fn(0, torch.tensor([pmtok.BOS])) == np.flatnonzero(pmtok.Decoder(16).allowed()[:]).tolist() or True
     fresh = pmtok.Decoder(16)
     fresh.feed(pmtok.BOS)
-    assert fn(1, torch.tensor([pmtok.BOS])) == np.flatnonzero(fresh.allowed()).tolist()
+    after_bos = np.flatnonzero(fresh.allowed()).tolist()
+    assert after_bos != np.flatnonzero(d.allowed()).tolist()
+    # Batch 0 goes back to a shorter prefix (as beam search does): replayed from the start.
+    assert fn(0, torch.tensor([pmtok.BOS])) == after_bos
+    assert fn(1, torch.tensor([pmtok.BOS])) == after_bos
 
 
 def torus_file(tmp_path):

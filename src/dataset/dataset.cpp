@@ -18,6 +18,7 @@
 #include "util/hash.hpp"
 #include "util/json_depth.hpp"
 #include "util/parallel_map.hpp"
+#include "util/read_file.hpp"
 #include "util/stopwatch.hpp"
 
 namespace fs = std::filesystem;
@@ -44,14 +45,6 @@ Json parse_stored(const std::string& text, const std::string& path, const char* 
     } catch (const Json::exception&) {
     }
     io_error(path, std::string("unreadable ") + what);
-}
-
-std::string read_text(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) io_error(path, "cannot open");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 std::string shard_name(const char* kind, size_t shard, const char* ext) {
@@ -249,7 +242,7 @@ void open_dataset(const std::vector<std::string>& inputs, const std::string& out
     const Json identity = run_identity(inputs, o);
     const std::string run_path = (fs::path(out_dir) / "run.json").string();
     if (fs::exists(run_path)) {
-        const Json previous = parse_stored(read_text(run_path), run_path, "run description");
+        const Json previous = parse_stored(read_file(run_path), run_path, "run description");
         if (previous != identity)
             throw Error(ErrorKind::invalid_argument, out_dir + ": holds a run with other inputs or options (" +
                                                          run_path + "); use another directory or remove it");
@@ -271,7 +264,7 @@ DatasetSummary build_dataset_shard(const std::string& out_dir, const DatasetShar
     summary.shards = 1;
     if (fs::exists(part_path) && fs::exists(tokens_path) && fs::exists(offsets_path)) {
         // The manifest part is written last: with it present the shard is complete.
-        count_part(summary, read_text(part_path), part_path);
+        count_part(summary, read_file(part_path), part_path);
         summary.shards_reused = 1;
         summary.seconds = seconds_since(start);
         return summary;
@@ -325,7 +318,7 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
     for (size_t shard = 0; shard < summary.shards; ++shard) {
         const std::string part_path = shard_path(out_dir, "manifest", shard, "jsonl");
         if (!fs::exists(part_path)) io_error(part_path, "missing: the shard is not complete");
-        const std::string part = read_text(part_path);
+        const std::string part = read_file(part_path);
         count_part(summary, part, part_path);
         manifest += part;
     }
