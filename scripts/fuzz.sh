@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan) into build-fuzz/ and runs a campaign.
 #
-#   scripts/fuzz.sh TARGET [SECONDS]   TARGET: mesh_reader, encode, token_file, decoder, or all (default 60 s each)
+#   scripts/fuzz.sh TARGET [SECONDS [RUNS]]   TARGET: mesh_reader, encode, token_file, decoder, or all
+#                                          (default 60 s each; a campaign also stops after RUNS executions)
 #   scripts/fuzz.sh --list             the targets
 #
 # The campaign's corpus is kept in build-fuzz/corpus/TARGET (so runs accumulate), seeded from data/
@@ -14,9 +15,10 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${PMTOK_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
 TARGETS=(mesh_reader encode token_file decoder)
 [ "${1:-}" = "--list" ] && { printf '%s\n' "${TARGETS[@]}"; exit 0; }
-[ $# -ge 1 ] || { sed -n '2,12p' "$0"; exit 1; }
+[ $# -ge 1 ] || { sed -n '2,13p' "$0"; exit 1; }
 target=$1
 seconds=${2:-60}
+runs=${3:--1}
 case " ${TARGETS[*]} all " in *" $target "*) ;; *) echo "fuzz.sh: unknown target '$target'" >&2; exit 1 ;; esac
 
 # An existing fuzz build is reused as it is (CI's also builds the tests).
@@ -67,8 +69,8 @@ run() {
   mkdir -p "$BUILD/corpus/$t" "$BUILD/findings/$t"
   local dict=()
   case $t in mesh_reader|encode) dict=(-dict="$ROOT/fuzz/mesh.dict") ;; esac
-  echo "== fuzz_$t for ${seconds}s"
-  ASAN_OPTIONS=detect_leaks=1 "$BUILD/fuzz/fuzz_$t" "${dict[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 \
+  echo "== fuzz_$t for ${seconds}s$([ "$runs" -ge 0 ] && echo " or $runs executions")"
+  ASAN_OPTIONS=detect_leaks=1 "$BUILD/fuzz/fuzz_$t" "${dict[@]}" -max_total_time="$seconds" -runs="$runs" -rss_limit_mb=2048 \
     -timeout=20 -print_final_stats=1 \
     -artifact_prefix="$BUILD/findings/$t/" "$BUILD/corpus/$t" "$seeds/$t" 2>&1 | grep -E "^(#[0-9]+[[:space:]]+DONE|stat::|==[0-9]+==ERROR|pmtok fuzz|SUMMARY)" || true
   if ls "$BUILD/findings/$t"/* >/dev/null 2>&1; then
