@@ -19,6 +19,13 @@ set(PMTOK_WARNINGS -Wall -Wextra -Wshadow)
 if(PMTOK_WERROR)
   list(APPEND PMTOK_WARNINGS -Werror)
 endif()
+# GCC 12 reports false -Wmaybe-uninitialized warnings inside system headers: Eigen's 4x4 matrices
+# that CGAL's quadrics use, OpenMesh's PropertyT::push_back, and with the sanitizers libstdc++'s
+# <regex>. The files that include them add this; clang has no such warning.
+set(PMTOK_NO_FALSE_UNINITIALIZED "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(PMTOK_NO_FALSE_UNINITIALIZED -Wno-maybe-uninitialized)
+endif()
 if(PMTOK_BUILD_TESTS)
   enable_testing()  # before any directory adds a test (python/ adds the pytest suite)
 endif()
@@ -56,10 +63,7 @@ target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL
 target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen nlohmann_json::nlohmann_json
                       Threads::Threads)
 set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 4x4 matrices that CGAL's quadrics use.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(src/progressive/simplify_cgal.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-endif()
+set_source_files_properties(src/progressive/simplify_cgal.cpp PROPERTIES COMPILE_OPTIONS "${PMTOK_NO_FALSE_UNINITIALIZED}")
 
 # ---- the command-line tool ---------------------------------------------------------------------
 find_package(CLI11 REQUIRED)

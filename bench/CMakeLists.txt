@@ -13,9 +13,8 @@ target_compile_options(pmtok_bench_cases PRIVATE ${PMTOK_WARNINGS})
 
 add_executable(pmtok_bench bench_pmtok.cpp peers.cpp latency.cpp)
 target_compile_options(pmtok_bench PRIVATE ${PMTOK_WARNINGS})
-# GCC 12 reports false -Wmaybe-uninitialized inside Eigen's 4x4 matrices (CGAL's quadrics) and
-# OpenMesh's PropertyT::push_back, both in system headers (as for src/progressive/simplify_cgal.cpp).
-set_source_files_properties(peers.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# CGAL's quadrics and OpenMesh: see PMTOK_NO_FALSE_UNINITIALIZED.
+set_source_files_properties(peers.cpp PROPERTIES COMPILE_OPTIONS "${PMTOK_NO_FALSE_UNINITIALIZED}")
 target_compile_definitions(pmtok_bench PRIVATE
   PMTOK_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PMTOK_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus/dev"

@@ -15,11 +15,10 @@ target_link_libraries(pmtok_tests PRIVATE pmtok GTest::gtest GTest::gtest_main O
 add_dependencies(pmtok_tests pmtok_cli)
 include(GoogleTest)
 gtest_discover_tests(pmtok_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-# GCC 12 reports false -Wmaybe-uninitialized warnings inside system headers: OpenMesh's
-# PropertyT::push_back (test_oracle.cpp), and with the sanitizers libstdc++'s <regex> (test_cli.cpp).
-set_source_files_properties(test_oracle.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-if(PMTOK_SANITIZE)
-  set_source_files_properties(test_cli.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# OpenMesh (test_oracle.cpp) and, with the sanitizers, <regex> (test_cli.cpp): see PMTOK_NO_FALSE_UNINITIALIZED.
+set_source_files_properties(test_oracle.cpp PROPERTIES COMPILE_OPTIONS "${PMTOK_NO_FALSE_UNINITIALIZED}")
+if(PMTOK_SANITIZE OR PMTOK_FUZZ)
+  set_source_files_properties(test_cli.cpp PROPERTIES COMPILE_OPTIONS "${PMTOK_NO_FALSE_UNINITIALIZED}")
 endif()
 # The golden meshes' generators (sin, cos, sqrt) must give the same inputs on every build of the tests.
 set_source_files_properties(test_determinism.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -94,7 +94,7 @@ int run_roundtrip(const RoundtripOptions& o) {
         throw Failure(kExitInput, e.what());
     }
 
-    const double compression = faces ? double(tokens) / (9.0 * double(faces)) : 0;
+    const double compression = meshxl_ratio(tokens, faces);
     if (o.json) {
         Json j;
         j["meshes"] = inputs.size();

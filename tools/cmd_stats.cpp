@@ -25,7 +25,7 @@ int run_stats(const StatsOptions& o) {
     const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
 
     size_t accepted = 0, errors = 0, rejected_total = 0;
-    size_t faces = 0, base_faces = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0;
+    size_t faces = 0, base_faces = 0, base_tokens = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0;
     double ratio_sum = 0;
     std::map<std::string, size_t> rejected;
     StageTimes times;
@@ -41,6 +41,7 @@ int run_stats(const StatsOptions& o) {
             ++accepted;
             faces += s.faces;
             base_faces += s.base_faces;
+            base_tokens += s.base_tokens();
             tokens += s.tokens;
             without_halfedge += s.without_halfedge_tokens();
             vsplits += s.vsplits;
@@ -59,12 +60,11 @@ int run_stats(const StatsOptions& o) {
     progress.finish();
 
     auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-    const double meshxl_tokens = 9.0 * double(faces);
-    const double pmtok_ratio = ratio(double(tokens), meshxl_tokens);
-    const double nohe_ratio = ratio(double(without_halfedge), meshxl_tokens);
+    const double pmtok_ratio = meshxl_ratio(tokens, faces);
+    const double nohe_ratio = meshxl_ratio(without_halfedge, faces);
     const double mean_faces = ratio(double(faces), double(accepted));
     const double mean_base = ratio(double(base_faces), double(accepted));
-    const double base_share = ratio(9.0 * double(base_faces), double(tokens));
+    const double base_share = ratio(double(base_tokens), double(tokens));
     const double boundary_share = ratio(double(boundary), double(vsplits));
 
     if (o.json) {
@@ -77,7 +77,7 @@ int run_stats(const StatsOptions& o) {
         j["faces"] = faces;
         j["base_faces"] = base_faces;
         j["tokens"] = tokens;
-        j["meshxl_tokens"] = 9 * faces;
+        j["meshxl_tokens"] = meshxl_tokens(faces);
         j["without_halfedge_tokens"] = without_halfedge;
         j["vsplits"] = vsplits;
         j["boundary_vsplits"] = boundary;

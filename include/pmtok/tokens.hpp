@@ -39,6 +39,11 @@ struct Vocabulary {
     bool operator==(const Vocabulary& o) const;
 };
 
+// MeshXL spends 9 tokens per face (3 coordinates per corner): the yardstick of every compression
+// figure pmtok prints. 0 for a mesh without faces.
+inline size_t meshxl_tokens(size_t faces) { return 9 * faces; }
+inline double meshxl_ratio(size_t tokens, size_t faces) { return faces ? double(tokens) / double(meshxl_tokens(faces)) : 0; }
+
 // The statistics of one sequence; the paper's compression table is built from these.
 struct SequenceStats {
     size_t faces = 0;             // faces of the full mesh M
@@ -50,7 +55,7 @@ struct SequenceStats {
     bool truncated() const { return dropped_vsplits > 0; }
     size_t base_tokens() const { return 9 * base_faces; }
     // MeshXL needs 9 tokens per face of M.
-    double meshxl_ratio() const { return faces ? double(tokens) / (9.0 * faces) : 0; }
+    double meshxl_ratio() const { return pmtok::meshxl_ratio(tokens, faces); }
     double base_share() const { return tokens ? double(base_tokens()) / tokens : 0; }
     double boundary_share() const { return vsplits ? double(boundary_vsplits) / vsplits : 0; }
     // The paper's "without half-edge" variant spends 15 tokens per vsplit, 13 at a boundary.

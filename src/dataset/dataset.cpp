@@ -348,7 +348,7 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
                        {"copies_moved", summary.repair_copies_moved},
                        {"copies_moved_far", summary.repair_copies_moved_far},
                        {"max_displacement", summary.repair_max_displacement}};
-    s["compression"] = summary.faces ? double(summary.tokens) / (9.0 * double(summary.faces)) : 0.0;
+    s["compression"] = meshxl_ratio(summary.tokens, summary.faces);
     // The only part that differs between identical runs.
     s["timing"] = {{"seconds", summary.seconds},
                    {"units_per_second", summary.seconds > 0 ? double(summary.units) / summary.seconds : 0.0},

@@ -149,8 +149,7 @@ bool stays_inside(std::string_view rest) {
 bool is_image_path(const std::string& p) {
     size_t dot = p.find_last_of('.');
     if (dot == std::string::npos) return false;
-    std::string ext;
-    for (size_t i = dot + 1; i < p.size(); ++i) ext += ascii_lower(p[i]);
+    const std::string ext = ascii::lower(std::string_view(p).substr(dot + 1));
     return ext == "png" || ext == "jpg" || ext == "jpeg" || ext == "ktx" || ext == "ktx2" || ext == "webp" ||
            ext == "bmp" || ext == "gif" || ext == "dds" || ext == "basis" || ext == "tga" || ext == "hdr";
 }

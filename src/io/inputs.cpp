@@ -1,22 +1,15 @@
 // Expanding the arguments of multi-mesh jobs: directories, @list files, mesh paths.
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 
 #include "pmtok/io.hpp"
+#include "util/ascii.hpp"
 
 namespace pmtok {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string trim(const std::string& s) {
-    size_t b = 0, e = s.size();
-    while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-    return s.substr(b, e - b);
-}
 
 void expand_one(const std::string& arg, bool allow_list, std::vector<InputPath>& out) {
     if (allow_list && arg.size() > 1 && arg[0] == '@') {
@@ -28,7 +21,7 @@ void expand_one(const std::string& arg, bool allow_list, std::vector<InputPath>&
         }
         std::string line;
         while (std::getline(in, line)) {
-            line = trim(line);
+            line = std::string(ascii::trim(line));
             if (line.empty() || line[0] == '#') continue;
             expand_one(line, false, out);
         }

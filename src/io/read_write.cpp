@@ -206,8 +206,7 @@ Mesh read_bytes(const std::string& path, std::string_view data, MeshFormat forma
 }  // namespace
 
 MeshFormat format_from_name(const std::string& name) {
-    std::string lower;
-    for (size_t i = !name.empty() && name[0] == '.'; i < name.size(); ++i) lower += io::ascii_lower(name[i]);
+    const std::string lower = ascii::lower(std::string_view(name).substr(!name.empty() && name[0] == '.'));
     for (const FormatName& f : kFormats)
         if (lower == f.name) return f.format;
     return MeshFormat::unknown;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pmtok/error.hpp"
+#include "util/ascii.hpp"
 
 namespace pmtok::io {
 
@@ -46,17 +47,10 @@ inline const char* parse_int(const char* p, const char* end, long long& out) {
 
 // ---- text scanning -------------------------------------------------------------------------------
 
-inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
-inline bool is_newline(char c) { return c == '\n' || c == '\r'; }
-inline bool is_space(char c) { return is_blank(c) || is_newline(c); }
-
-inline char ascii_lower(char c) { return (c >= 'A' && c <= 'Z') ? char(c - 'A' + 'a') : c; }
-inline bool iequals(std::string_view a, std::string_view b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 0; i < a.size(); ++i)
-        if (ascii_lower(a[i]) != ascii_lower(b[i])) return false;
-    return true;
-}
+using ascii::is_blank;
+using ascii::is_newline;
+using ascii::is_space;
+using ascii::iequals;
 
 // A cursor over text that counts lines. Line ends are "\n", "\r\n" and a lone "\r". Optionally a
 // comment character (rest of the line ignored) and '\' line continuation (OBJ).

@@ -3,12 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
 #include "tokens/npy_header.hpp"
+#include "util/ascii.hpp"
 #include "util/json_depth.hpp"
 #include "util/read_file.hpp"
 
@@ -20,11 +20,6 @@ namespace {
 
 constexpr char kFormatName[] = "pmtok.tokens";
 constexpr int kFormatVersion = 1;
-
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
 
 [[noreturn]] void fail(ErrorKind kind, const std::string& name, const std::string& what) {
     throw Error(kind, name + ": " + what);
@@ -43,19 +38,17 @@ std::string txt_bytes(const std::vector<Token>& tokens) {
     return out;
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
-
 std::vector<Token> parse_txt(const std::string& bytes, const std::string& name) {
     std::vector<Token> tokens;
     size_t i = 0, line = 1;
     while (i < bytes.size()) {
-        if (is_blank(bytes[i])) {
+        if (ascii::is_space(bytes[i])) {
             if (bytes[i] == '\n') ++line;
             ++i;
             continue;
         }
         const size_t start = i;
-        while (i < bytes.size() && !is_blank(bytes[i])) ++i;
+        while (i < bytes.size() && !ascii::is_space(bytes[i])) ++i;
         const std::string word = bytes.substr(start, i - start);
         const auto where = [&] {
             return "token " + std::to_string(tokens.size()) + " (line " + std::to_string(line) + ")";
@@ -190,7 +183,7 @@ const char* to_string(TokenFormat format) {
 }
 
 TokenFormat token_format_from_string(const std::string& name) {
-    const std::string n = lower(name);
+    const std::string n = ascii::lower(name);
     if (n == "json") return TokenFormat::json;
     if (n == "txt") return TokenFormat::txt;
     if (n == "npy") return TokenFormat::npy;
@@ -198,7 +191,7 @@ TokenFormat token_format_from_string(const std::string& name) {
 }
 
 TokenFormat token_format_from_path(const std::string& path, TokenFormat fallback) {
-    const std::string ext = lower(fs::path(path).extension().string());
+    const std::string ext = ascii::lower(fs::path(path).extension().string());
     if (ext == ".json") return TokenFormat::json;
     if (ext == ".txt") return TokenFormat::txt;
     if (ext == ".npy") return TokenFormat::npy;
@@ -222,7 +215,7 @@ TokenFormat detect_token_format(const std::string& bytes) {
     if (bytes.compare(0, kNpyMagic.size(), kNpyMagic) == 0) return TokenFormat::npy;
     size_t i = 0;
     if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;  // a UTF-8 byte order mark
-    while (i < bytes.size() && is_blank(bytes[i])) ++i;
+    while (i < bytes.size() && ascii::is_space(bytes[i])) ++i;
     if (i < bytes.size() && bytes[i] == '{') return TokenFormat::json;
     return TokenFormat::txt;
 }
