@@ -1,7 +1,9 @@
 // The decoder on arbitrary token streams. Byte 0 picks bins (2..17) and a token budget (none, or
 // 12..267); each later byte is a token id modulo the vocabulary size (so most are valid). Promises
 // checked on every step: accepts() and the mask agree with feed(); while not done, the mask is never
-// empty (every accepted prefix can be completed); a refused token changes nothing; after every
+// empty (every accepted prefix can be completed) but in the one dead end docs/format.md §5 allows
+// without a budget (an M0 that is not a manifold, at a face boundary, with no room for a face); a
+// refused token changes nothing; after every
 // completed vsplit the mesh is a valid oriented manifold; with a budget, the sequence never
 // outgrows it.
 #include <cstdint>
@@ -27,7 +29,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             any = any || in_mask;
             PMTOK_FUZZ_ASSERT(d.accepts(pmtok::Token(t)) == in_mask, "accepts() and the mask disagree");
         }
-        PMTOK_FUZZ_ASSERT(any, "the mask emptied before <eos>");
+        if (!any) {
+            // The dead end of a crowded grid without a budget: faces that can never become a valid
+            // M0 and no room for one more. Anything else is a broken promise.
+            PMTOK_FUZZ_ASSERT(!options.max_tokens, "the mask emptied before <eos> with a budget");
+            PMTOK_FUZZ_ASSERT(d.phase() == pmtok::Decoder::Phase::base && (d.position() - 1) % 9 == 0,
+                              "the mask emptied outside an M0 face boundary");
+            PMTOK_FUZZ_ASSERT(pmtok::check_oriented_manifold(d.mesh()) != pmtok::Rejection::none,
+                              "the mask emptied although M0 is valid");
+            return 0;
+        }
         const pmtok::Token t = pmtok::Token(data[i] % vocab.size());
         const size_t before = d.position();
         const bool ok = d.feed(t).ok();

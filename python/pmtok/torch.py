@@ -35,7 +35,9 @@ class GuidedLogitsProcessor:
     only what can still be finished within ``max_len`` tokens in all, so no sequence stops inside a
     face or a vsplit (see Decoder's ``max_tokens``).
 
-    A token the decoder refuses (a sampler that ignored the mask) raises ValueError naming the row.
+    A token the decoder refuses (a sampler that ignored the mask) raises ValueError naming the row, and
+    so does a row that no token can follow: without ``max_len``, faces that can never become a valid
+    M0 in a crowded grid (docs/format.md §5; only tiny ``bins`` get there).
     """
 
     def __init__(self, bins=128, batch_size=1, max_len=None):
@@ -73,6 +75,10 @@ class GuidedLogitsProcessor:
     def __call__(self, input_ids, scores):
         self._feed(input_ids)
         self._batch.allowed(self._mask)
+        stuck = np.flatnonzero(~self._mask.any(axis=1))
+        if stuck.size:
+            raise ValueError(f"row {int(stuck[0])}: no token can follow this prefix (an M0 that can no longer "
+                             "become a manifold in a crowded grid); sample with max_len, which never gets there")
         allowed = torch.from_numpy(self._mask).to(scores.device)
         out = scores.clone()
         width = min(out.shape[1], self.vocab_size)

@@ -141,3 +141,18 @@ def test_dataloader_with_two_workers_yields_the_batches_of_none(tmp_path):
     out, _ = make_dataset(tmp_path)
     shards = pt.ShardDataset(str(out))
     assert all(torch.equal(a, b) for a, b in zip(loader_batches(shards, 0), loader_batches(shards, 2)))
+
+
+def test_the_logits_processor_names_a_row_that_no_token_can_follow():
+    # The 2-bin dead end of docs/format.md §5 (tests/test_decoder_dead_end.cpp): without max_len,
+    # 16 faces pinched at a vertex fill the grid and nothing can follow.
+    faces = ["110101111", "111001100", "101100001", "010101110", "110111010", "110100011", "011001010",
+             "101001111", "101010100", "110011100", "111100010", "110001000", "111011000", "011010001",
+             "101000011", "110000001"]
+    ids = [1] + [5 + int(q) for face in faces for q in face]
+    processor = pt.GuidedLogitsProcessor(bins=2, batch_size=1)
+    vocab_size = processor.vocab_size
+    scores = processor(torch.tensor([ids[:-1]]), torch.zeros(1, vocab_size))
+    assert torch.isfinite(scores[0, ids[-1]])  # the last coordinate is still allowed
+    with pytest.raises(ValueError, match="row 0: no token can follow"):
+        processor(torch.tensor([ids]), torch.zeros(1, vocab_size))
