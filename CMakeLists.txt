@@ -58,7 +58,8 @@ target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen 
 set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 4x4 matrices that CGAL's quadrics use.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(src/progressive/simplify_cgal.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  set_source_files_properties(src/progressive/simplify_cgal.cpp src/progressive/simplify_reference.cpp
+                              PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
 # ---- the command-line tool ---------------------------------------------------------------------

@@ -8,10 +8,11 @@ target_include_directories(pmtok_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(pmtok_tests PRIVATE
   PMTOK_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
   PMTOK_CORPUS_DIR="${CMAKE_SOURCE_DIR}/../shared/corpus"
+  PMTOK_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/../shared/reference"
   PMTOK_CLI="$<TARGET_FILE:pmtok_cli>"
   PMTOK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pmtok_tests PRIVATE pmtok GTest::gtest GTest::gtest_main OpenMeshCore
-                      CGAL::CGAL TinyGLTF::TinyGLTF Threads::Threads)
+                      CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json Threads::Threads)
 add_dependencies(pmtok_tests pmtok_cli)
 include(GoogleTest)
 gtest_discover_tests(pmtok_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

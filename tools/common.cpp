@@ -41,7 +41,7 @@ CLI::Option* add_bins_option(CLI::App& app, uint32_t& bins) {
 
 CLI::Option* add_engine_option(CLI::App& app, std::string& engine) {
     return app.add_option("--engine", engine, "Simplification engine")
-        ->check(CLI::IsMember({"fast", "cgal"}))
+        ->check(CLI::IsMember({"fast", "cgal", "reference"}))
         ->capture_default_str();
 }
 

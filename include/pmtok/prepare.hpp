@@ -113,9 +113,19 @@ constexpr int kMaxNudge = 3;
 // How often a cut repair drops the faces of copies that cannot move and cuts again.
 constexpr int kMaxCutAttempts = 4;
 
+// Which rules turn the soup into the clean mesh.
+enum class Preparation {
+    pmtok,      // normalize over the referenced vertices, then clean and validate as above
+    // What the reference tokenizer does, for Engine::reference (docs/format.md §3.1): normalize over
+    // every vertex, then CGAL's repair_polygon_soup and orient_polygon_soup; a soup that cannot be
+    // oriented without duplicating a point is rejected. Never repairs (repair must be false).
+    reference,
+};
+
 struct PrepareOptions {
     PrepareOptions(uint32_t bins_ = 128) : bins(bins_) {}  // so prepare(mesh, {256}) reads well
     uint32_t bins;
+    Preparation preparation = Preparation::pmtok;
     Augmentation augmentation;  // identity by default
     // Repair meshes that cleaning alone rejects, by repair_method. A repair that removes more than
     // repair_max of the faces is not done (the mesh stays rejected). A mesh cleaning accepts is
@@ -134,8 +144,8 @@ struct Prepared {
 };
 
 // normalize + quantize + clean + validate. Throws pmtok::Error(invalid_argument) for bins outside
-// [kMinBins, kMaxBins] or a face index outside the positions; a mesh that is merely unusable is a
-// rejection in the result, not an exception.
+// [kMinBins, kMaxBins], a face index outside the positions, or repair with Preparation::reference;
+// a mesh that is merely unusable is a rejection in the result, not an exception.
 Prepared prepare(const Mesh& mesh, const PrepareOptions& options = {});
 
 // The cleaning and validation steps alone, for a mesh already on the grid. Duplicate positions are

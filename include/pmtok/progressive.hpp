@@ -32,10 +32,13 @@ struct ProgressiveMesh {
 
 enum class Engine {
     fast,  // pmtok's own collapse loop (default)
-    cgal,  // CGAL's Surface_mesh_simplification::edge_collapse, as the reference implementation runs it
+    cgal,  // CGAL's Surface_mesh_simplification::edge_collapse with pmtok's preparation
+    // The reference tokenizer's exact configuration, preparation included: its sequences equal the
+    // authors' (zx1239856/VertexRegen) byte for byte (docs/format.md §3.1).
+    reference,
 };
 const char* to_string(Engine engine);
-// "fast" or "cgal"; throws pmtok::Error(invalid_argument) otherwise.
+// "fast", "cgal" or "reference"; throws pmtok::Error(invalid_argument) otherwise.
 Engine engine_from_string(const std::string& name);
 
 // What simplification saw, for reports.

@@ -39,6 +39,8 @@ class EncodeResult:
     @property
     def progressive(self) -> ProgressiveMesh: ...
 
+# engine: "fast" (pmtok's own collapse, the default), "cgal" (CGAL's edge_collapse) or "reference" (the
+# reference tokenizer's preparation and collapse: its sequences byte for byte, docs/format.md 3.1).
 def encode(vertices: ArrayLike, faces: ArrayLike, *, bins: int = 128, engine: str = "fast",
            max_tokens: Optional[int] = None, repair: Union[bool, str] = False, repair_max: float = 0.05,
            augmentation: Optional[Augmentation] = None) -> EncodeResult: ...

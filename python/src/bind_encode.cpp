@@ -207,8 +207,9 @@ Encodes a triangle mesh as a progressive-mesh token sequence.
 
 ``vertices`` is (N, 3) float, ``faces`` (M, 3) integer indices. The mesh is normalized to [-1, 1],
 optionally augmented, quantized to ``bins`` cells per axis, cleaned (merged, degenerate and repeated
-faces dropped) and checked to be an oriented manifold, then collapsed by ``engine`` ("fast" or
-"cgal") to M0 and serialized. ``max_tokens`` keeps M0 and the longest prefix of whole vsplits that
+faces dropped) and checked to be an oriented manifold, then collapsed by ``engine`` ("fast",
+"cgal", or "reference": the reference tokenizer's own preparation and collapse, byte for byte) to M0
+and serialized. ``max_tokens`` keeps M0 and the longest prefix of whole vsplits that
 fits. ``repair`` makes a non-manifold mesh usable: True or "cut" cuts it apart at its non-manifold
 edges and vertices and moves each copy of a position to a free cell nearby (no face is lost, when it
 works); "remove" removes the fewest faces; either removes at most ``repair_max`` of the faces

@@ -17,6 +17,8 @@ void prepare_into(EncodeResult& r, const Mesh& mesh, const EncodeOptions& option
     po.repair_method = options.repair_method;
     po.repair_max = options.repair_max;
     po.augmentation = options.augmentation;
+    // The reference engine reproduces the reference's preparation too: the collapse order depends on it.
+    if (options.engine == Engine::reference) po.preparation = Preparation::reference;
     r.prepared = prepare(mesh, po);
     r.times.prepare = seconds_since(t);
 }

@@ -4,6 +4,7 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/prepare.hpp"
+#include "prepare/reference_soup.hpp"
 #include "prepare/topology.hpp"
 #include "util/flat_map.hpp"
 
@@ -317,6 +318,7 @@ Prepared clean(const QuantizedMesh& in, const PrepareOptions& options) {
 Prepared prepare(const Mesh& mesh, const PrepareOptions& options) {
     check_bins(options.bins);
     check_indices(mesh.faces, mesh.positions.size());
+    if (options.preparation == Preparation::reference) return prepare_reference(mesh, options);
     Prepared early;
     early.report.vertices_in = mesh.positions.size();
     early.report.faces_in = mesh.faces.size();

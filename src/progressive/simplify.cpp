@@ -3,12 +3,20 @@
 
 namespace pmtok {
 
-const char* to_string(Engine engine) { return engine == Engine::fast ? "fast" : "cgal"; }
+const char* to_string(Engine engine) {
+    switch (engine) {
+        case Engine::fast: return "fast";
+        case Engine::cgal: return "cgal";
+        case Engine::reference: return "reference";
+    }
+    return "fast";
+}
 
 Engine engine_from_string(const std::string& name) {
     if (name == "fast") return Engine::fast;
     if (name == "cgal") return Engine::cgal;
-    throw Error(ErrorKind::invalid_argument, "unknown engine '" + name + "' (expected fast or cgal)");
+    if (name == "reference") return Engine::reference;
+    throw Error(ErrorKind::invalid_argument, "unknown engine '" + name + "' (expected fast, cgal or reference)");
 }
 
 ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine, SimplifyReport* report) {
@@ -17,7 +25,12 @@ ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine, SimplifyRepor
     SimplifyReport local;
     SimplifyReport& r = report ? *report : local;
     r = SimplifyReport{};
-    return engine == Engine::fast ? simplify_fast(mesh, r) : simplify_cgal(mesh, r);
+    switch (engine) {
+        case Engine::fast: return simplify_fast(mesh, r);
+        case Engine::cgal: return simplify_cgal(mesh, r);
+        case Engine::reference: return simplify_reference(mesh, r);
+    }
+    return simplify_fast(mesh, r);
 }
 
 }  // namespace pmtok

@@ -1,0 +1,141 @@
+// Preparation::reference: the reference tokenizer's way from a soup to a clean mesh (docs/format.md
+// §3.1). Its normalization rounds differently from §1 and sees every vertex; its cleaning is CGAL's
+// repair_polygon_soup and orient_polygon_soup, whose vertex and face order fix the order in which the
+// reference builds its Surface_mesh, and so the collapse order. Both are kept exactly.
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "pmtok/error.hpp"
+#include "prepare/reference_soup.hpp"
+#include "util/fp.hpp"
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+namespace pmtok {
+namespace {
+
+using SoupPoint = std::array<double, 3>;
+using SoupTriangle = std::array<size_t, 3>;
+
+// Exact equality and lexicographic order of points: all repair_polygon_soup needs of a kernel.
+struct SoupTraits {
+    struct Equal_3 {
+        bool operator()(const SoupPoint& p, const SoupPoint& q) const { return p == q; }
+    };
+    struct Less_xyz_3 {
+        bool operator()(const SoupPoint& p, const SoupPoint& q) const { return p < q; }
+    };
+    Equal_3 equal_3_object() const { return {}; }
+    Less_xyz_3 less_xyz_3_object() const { return {}; }
+};
+
+Prepared rejected(Prepared&& p, Rejection why, std::string detail) {
+    p.rejection = why;
+    p.detail = std::move(detail);
+    return std::move(p);
+}
+
+bool same_cyclic_order(const Triangle& a, const Triangle& b) {
+    for (int k = 0; k < 3; ++k)
+        if (a[0] == b[k] && a[1] == b[(k + 1) % 3] && a[2] == b[(k + 2) % 3]) return true;
+    return false;
+}
+
+// The reference scales by a precomputed 2 / extent, which rounds differently from §1's * 2 / extent.
+void normalize_as_reference(Mesh& mesh, const Bounds& b) {
+    Vec3 center;
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) {
+        center[a] = (b.min[a] + b.max[a]) / 2;
+        extent = std::max(extent, b.max[a] - b.min[a]);
+    }
+    const double scale = 2.0 / extent;
+    for (Vec3& p : mesh.positions)
+        for (int a = 0; a < 3; ++a) p[a] = (p[a] - center[a]) * scale;
+}
+
+// Why a soup that orient_polygon_soup cannot orient in place is unusable, in §2's terms.
+Rejection classify_unorientable(const QuantizedMesh& soup, const PrepareOptions& options, std::string& detail) {
+    PrepareOptions plain(soup.bins);
+    plain.augmentation = options.augmentation;
+    const Prepared p = clean(soup, plain);
+    detail = p.accepted() ? "orienting the soup needs a vertex duplicated (CGAL orient_polygon_soup)" : p.detail;
+    return p.accepted() ? Rejection::non_manifold_vertex : p.rejection;
+}
+
+}  // namespace
+
+Prepared prepare_reference(const Mesh& mesh, const PrepareOptions& options) {
+    if (options.repair)
+        throw Error(ErrorKind::invalid_argument, "repair is not available with the reference preparation");
+    Prepared out;
+    CleanReport& r = out.report;
+    r.vertices_in = mesh.positions.size();
+    r.faces_in = mesh.faces.size();
+    out.mesh.bins = options.bins;
+    if (mesh.faces.empty()) return rejected(std::move(out), Rejection::empty, "the mesh has no faces");
+
+    // Bounds of every vertex, referenced or not, as the reference takes them.
+    Bounds b;
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        for (int a = 0; a < 3; ++a) {
+            const double c = mesh.positions[i][a];
+            if (!std::isfinite(c))
+                return rejected(std::move(out), Rejection::non_finite,
+                                "vertex " + std::to_string(i) + " has a non-finite coordinate");
+            b.min[a] = i == 0 ? c : std::min(b.min[a], c);
+            b.max[a] = i == 0 ? c : std::max(b.max[a], c);
+        }
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) extent = std::max(extent, b.max[a] - b.min[a]);
+    if (!(extent > 0) || !std::isfinite(extent))
+        return rejected(std::move(out), Rejection::degenerate_bounds,
+                        extent > 0 ? "the bounding box extent overflows" : "all vertices are at one point");
+
+    Mesh normalized = mesh;
+    normalize_as_reference(normalized, b);
+    augment(normalized, options.augmentation);
+    const QuantizedMesh grid = quantize(normalized, options.bins);
+
+    std::vector<SoupPoint> points(grid.positions.size());
+    for (size_t i = 0; i < points.size(); ++i)
+        for (int a = 0; a < 3; ++a) points[i][a] = grid.positions[i][a];
+    std::vector<SoupTriangle> polygons(grid.faces.size());
+    for (size_t f = 0; f < polygons.size(); ++f)
+        for (int k = 0; k < 3; ++k) polygons[f][k] = grid.faces[f][k];
+    PMP::repair_polygon_soup(points, polygons, CGAL::parameters::geom_traits(SoupTraits()));
+
+    QuantizedMesh soup;
+    soup.bins = options.bins;
+    soup.positions.resize(points.size());
+    for (size_t i = 0; i < points.size(); ++i)
+        for (int a = 0; a < 3; ++a) soup.positions[i][a] = uint16_t(points[i][a]);
+    soup.faces.resize(polygons.size());
+    r.vertices_out = soup.positions.size();
+    r.faces_out = soup.faces.size();
+    if (polygons.empty()) return rejected(std::move(out), Rejection::empty, "no face is left after cleaning");
+    for (size_t f = 0; f < polygons.size(); ++f)
+        for (int k = 0; k < 3; ++k) soup.faces[f][k] = uint32_t(polygons[f][k]);
+
+    if (!PMP::orient_polygon_soup(points, polygons)) {
+        std::string detail;
+        const Rejection why = classify_unorientable(soup, options, detail);
+        return rejected(std::move(out), why, detail);
+    }
+    for (size_t f = 0; f < polygons.size(); ++f) {
+        const Triangle before = soup.faces[f];
+        for (int k = 0; k < 3; ++k) soup.faces[f][k] = uint32_t(polygons[f][k]);
+        r.faces_flipped += !same_cyclic_order(before, soup.faces[f]);
+    }
+    std::string detail;
+    const Rejection why = check_oriented_manifold(soup, &detail);
+    if (why != Rejection::none) return rejected(std::move(out), why, detail);
+    out.mesh = std::move(soup);
+    return out;
+}
+
+}  // namespace pmtok
