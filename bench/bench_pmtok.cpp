@@ -331,6 +331,7 @@ void register_all(const std::vector<std::shared_ptr<Case>>& cases, const Options
         };
         add("encode_fast", 2, [c](benchmark::State& s) { encode(s, c, pmtok::Engine::fast); });
         add("encode_cgal", 1, [c](benchmark::State& s) { encode(s, c, pmtok::Engine::cgal); });
+        add("encode_reference", 1, [c](benchmark::State& s) { encode(s, c, pmtok::Engine::reference); });
         add("cgal_edge_collapse", 1, [c](benchmark::State& s) { peer_collapse<bench::CgalEdgeCollapse>(s, c); });
         add("openmesh_decimater", 1, [c](benchmark::State& s) { peer_collapse<bench::OpenMeshDecimater>(s, c); });
         add("meshopt_simplify", 2, [c](benchmark::State& s) { peer_meshopt(s, c); });

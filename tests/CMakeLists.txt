@@ -7,6 +7,7 @@ target_compile_options(pmtok_tests PRIVATE ${PMTOK_WARNINGS})
 target_include_directories(pmtok_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(pmtok_tests PRIVATE
   PMTOK_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  PMTOK_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PMTOK_CORPUS_DIR="${CMAKE_SOURCE_DIR}/../shared/corpus"
   PMTOK_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/../shared/reference"
   PMTOK_CLI="$<TARGET_FILE:pmtok_cli>"

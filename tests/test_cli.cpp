@@ -19,6 +19,7 @@
 #include "pmtok/decoder.hpp"
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
+#include "pmtok/pipeline.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/token_file.hpp"
 
@@ -536,4 +537,32 @@ TEST(Cli, DatasetShardsResumeAndRepair) {
     const CliRun repaired = pmtok_run(dir, "dataset nm.obj -o rep --repair --repair-max 0.5 --json");
     ASSERT_EQ(repaired.code, 0) << repaired.err;
     EXPECT_EQ(parse_json(repaired.out)["status"]["ok"], 1);
+}
+
+// `--engine reference` in every command that takes an engine: the token file and the dataset's run
+// record it, and its sequences decode back exactly.
+TEST(Cli, ReferenceEngineInEveryCommand) {
+    TempDir dir;
+    CliRun r = pmtok_run(dir, "encode " + quote(kBunny) + " --engine reference -o t.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const TokenFile tf = read_token_file(dir.file("t.json"));
+    EXPECT_EQ(tf.encoder, std::string("pmtok ") + PMTOK_VERSION + ", engine reference");
+    pmtok::EncodeOptions options;
+    options.engine = pmtok::Engine::reference;
+    EXPECT_EQ(tf.tokens, pmtok::encode_file(kBunny, options).tokens);
+
+    r = pmtok_run(dir, "roundtrip " + quote(kBunny) + " --engine reference --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(parse_json(r.out)["exact"], 1);
+    r = pmtok_run(dir, "stats " + quote(kBunny) + " --engine reference --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(parse_json(r.out)["tokens"], tf.tokens.size());
+    r = pmtok_run(dir, "lod " + quote(kBunny) + " --engine reference -o levels --levels 3");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("levels")), fs::directory_iterator{}), 3);
+    r = pmtok_run(dir, "dataset " + quote(kBunny) + " --engine reference -o out --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(parse_json(slurp(dir.file("out/run.json")))["engine"], "reference");
+    r = pmtok_run(dir, "encode " + quote(kData + "/teapot.obj") + " --engine reference -o teapot.json");
+    EXPECT_EQ(r.code, 3) << r.err;  // the reference rejects it too
 }

@@ -1,5 +1,5 @@
 // The dev corpus (../shared/corpus/dev, real meshes made by others): every file is read, then either
-// rejected with a named reason or encoded by both engines and decoded back exactly, every level
+// rejected with a named reason or encoded by every engine and decoded back exactly, every level
 // checked. Skipped when the corpus is absent.
 #include <gtest/gtest.h>
 
@@ -53,7 +53,7 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
             ++reasons[std::string("unreadable (") + to_string(e.kind()) + ")"];
             continue;
         }
-        for (Engine engine : {Engine::fast, Engine::cgal}) {
+        for (Engine engine : {Engine::fast, Engine::cgal, Engine::reference}) {
             EncodeOptions options;
             options.engine = engine;
             const auto start = std::chrono::steady_clock::now();
@@ -61,7 +61,7 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
             if (!r.accepted()) {
                 ASSERT_NE(r.prepared.rejection, Rejection::none);
                 if (engine == Engine::fast) ++reasons[to_string(r.prepared.rejection)];
-                break;
+                continue;  // the reference engine prepares differently: it may accept what the others reject
             }
             const VerifyResult v = verify_roundtrip(r.tokens, Vocabulary{}, r.prepared.mesh);
             EngineTotals& t = totals[engine];

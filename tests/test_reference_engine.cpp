@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -87,4 +88,90 @@ TEST(ReferenceEngine, DevCorpusSequencesEqualTheReferences) {
     EXPECT_EQ(accepted, 172u);
     EXPECT_EQ(identical, accepted) << differences.str();
     EXPECT_EQ(both_rejected, rejected) << differences.str();
+}
+
+namespace {
+
+std::vector<Token> tokens_from_hex(const std::string& hex) {
+    std::vector<Token> tokens;
+    for (size_t i = 0; i + 1 < hex.size(); i += 2) tokens.push_back(Token(std::stoul(hex.substr(i, 2), nullptr, 16)));
+    return tokens;
+}
+
+}  // namespace
+
+// tests/golden/reference_data_tokens.json: the reference's sequence of data/bunny.obj and its
+// rejection of data/teapot.obj (provenance in the file).
+TEST(ReferenceEngine, BundledMeshesEqualTheReferenceGolden) {
+    std::ifstream in(std::string(PMTOK_TESTS_DIR) + "/golden/reference_data_tokens.json");
+    ASSERT_TRUE(in) << "missing tests/golden/reference_data_tokens.json";
+    const nlohmann::json golden = nlohmann::json::parse(in);
+    ASSERT_EQ(golden.at("meshes").size(), 2u);
+    for (const nlohmann::json& m : golden.at("meshes")) {
+        const std::string name = fs::path(m.at("path").get<std::string>()).filename().string();
+        const EncodeResult r = encode_as_reference(std::string(PMTOK_DATA_DIR) + "/" + name);
+        if (m.at("status") == "rejected") {
+            EXPECT_FALSE(r.accepted()) << name;
+            continue;
+        }
+        const std::vector<Token> expected = tokens_from_hex(m.at("tokens_hex").get<std::string>());
+        ASSERT_EQ(expected.size(), m.at("count").get<size_t>()) << name;
+        ASSERT_TRUE(r.accepted()) << name << ": " << r.prepared.detail;
+        EXPECT_EQ(r.tokens.size(), expected.size()) << name;
+        EXPECT_EQ(first_difference(r.tokens, expected), expected.size()) << name;
+        EXPECT_TRUE(r.tokens == expected) << name;
+        // The cgal engine, on pmtok's preparation, does not give the reference's sequence here.
+        EncodeOptions cgal;
+        cgal.engine = Engine::cgal;
+        EXPECT_NE(encode_file(std::string(PMTOK_DATA_DIR) + "/" + name, cgal).tokens, expected) << name;
+    }
+}
+
+TEST(ReferenceEngine, DecodesExactlyAtEveryLevel) {
+    const EncodeResult r = encode_as_reference(std::string(PMTOK_DATA_DIR) + "/bunny.obj");
+    ASSERT_TRUE(r.accepted());
+    const VerifyResult v = verify_roundtrip(r.tokens, Vocabulary::reference(128), r.prepared.mesh);
+    EXPECT_TRUE(v.exact) << v.problem;
+    EXPECT_EQ(v.levels_checked, r.progressive.splits.size() + 1);  // M0 and every split
+}
+
+TEST(ReferenceEngine, NamesItself) {
+    EXPECT_STREQ(to_string(Engine::reference), "reference");
+    EXPECT_EQ(engine_from_string("reference"), Engine::reference);
+    EXPECT_EQ(encoder_description(Engine::reference), std::string("pmtok ") + PMTOK_VERSION + ", engine reference");
+}
+
+// The reference's cleaning is CGAL's soup repair, so pmtok's repair does not combine with it.
+TEST(ReferenceEngine, RefusesRepair) {
+    EncodeOptions options;
+    options.engine = Engine::reference;
+    options.repair = true;
+    try {
+        encode_file(std::string(PMTOK_DATA_DIR) + "/bunny.obj", options);
+        FAIL() << "repair with the reference preparation was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::invalid_argument);
+        EXPECT_NE(std::string(e.what()).find("reference"), std::string::npos) << e.what();
+    }
+}
+
+// Where the reference's preparation differs from §1: it normalizes over every vertex, so a stray
+// vertex moves the grid (and is then dropped).
+TEST(ReferenceEngine, PreparationNormalizesOverEveryVertex) {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {3, 0, 0}};  // vertex 4 is unreferenced
+    m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    PrepareOptions options(128);
+    options.preparation = Preparation::reference;
+    const Prepared ref = prepare(m, options);
+    const Prepared own = prepare(m);
+    ASSERT_TRUE(ref.accepted()) << ref.detail;
+    ASSERT_TRUE(own.accepted()) << own.detail;
+    EXPECT_EQ(ref.mesh.positions.size(), 4u);  // the stray vertex is dropped, after it set the bounds
+    uint16_t ref_max_x = 0, own_max_x = 0;
+    for (const GridPoint& p : ref.mesh.positions) ref_max_x = std::max(ref_max_x, p[0]);
+    for (const GridPoint& p : own.mesh.positions) own_max_x = std::max(own_max_x, p[0]);
+    EXPECT_EQ(own_max_x, 127);
+    EXPECT_EQ(ref_max_x, 42);  // x = 1 of a box 3 wide: floor(((1 - 1.5) * 2 / 3 + 1) / 2 * 128)
+    EXPECT_EQ(check_oriented_manifold(ref.mesh), Rejection::none);
 }

@@ -1,13 +1,14 @@
 """Encoding from Python: the same tokens as the CLI, exact round trips, levels that are manifolds."""
 
 import concurrent.futures
+import json
 import threading
 
 import numpy as np
 import pytest
 
 import pmtok
-from conftest import CORPUS, DATA, corpus_meshes, faces_over_positions, grid_mesh, is_oriented_manifold, run_cli, torus
+from conftest import CORPUS, DATA, SOURCE, corpus_meshes, faces_over_positions, grid_mesh, is_oriented_manifold, run_cli, torus
 
 
 def cli_tokens(path, tmp_path, *extra):
@@ -183,3 +184,15 @@ def test_dataset_repair_methods_and_their_report(tmp_path):
     assert pmtok.DatasetOptions(repair=True).repair == "cut" and pmtok.DatasetOptions().repair is False
     with pytest.raises(ValueError, match="repair: expected"):
         pmtok.DatasetOptions(repair="glue")
+
+
+def test_the_reference_engine_gives_the_reference_golden_for_the_bunny():
+    golden = json.loads((SOURCE / "tests" / "golden" / "reference_data_tokens.json").read_text())
+    bunny = next(m for m in golden["meshes"] if m["path"] == "data/bunny.obj")
+    r = pmtok.encode_file(str(DATA / "bunny.obj"), engine="reference")
+    assert r.engine == "reference"
+    assert r.tokens.tolist() == list(bytes.fromhex(bunny["tokens_hex"]))
+    v, f = pmtok.read_mesh(str(DATA / "bunny.obj"))
+    assert np.array_equal(pmtok.encode(v, f, engine="reference").tokens, r.tokens)
+    with pytest.raises(pmtok.MeshRejected):
+        pmtok.encode_file(str(DATA / "teapot.obj"), engine="reference")

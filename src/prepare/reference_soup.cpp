@@ -58,13 +58,13 @@ void normalize_as_reference(Mesh& mesh, const Bounds& b) {
         for (int a = 0; a < 3; ++a) p[a] = (p[a] - center[a]) * scale;
 }
 
-// Why a soup that orient_polygon_soup cannot orient in place is unusable, in §2's terms.
-Rejection classify_unorientable(const QuantizedMesh& soup, const PrepareOptions& options, std::string& detail) {
-    PrepareOptions plain(soup.bins);
-    plain.augmentation = options.augmentation;
-    const Prepared p = clean(soup, plain);
-    detail = p.accepted() ? "orienting the soup needs a vertex duplicated (CGAL orient_polygon_soup)" : p.detail;
-    return p.accepted() ? Rejection::non_manifold_vertex : p.rejection;
+// orient_polygon_soup succeeds, duplicating no point, exactly on soups that §2's checks accept (a
+// repaired soup has nothing left for §2 to merge or drop). So those checks decide first, with their
+// reasons: CGAL 5.5's orient_polygon_soup can loop forever on some non-manifold soups.
+Rejection check_orientable(const QuantizedMesh& soup, std::string& detail) {
+    const Prepared p = clean(soup, PrepareOptions(soup.bins));
+    detail = p.detail;
+    return p.rejection;
 }
 
 }  // namespace
@@ -121,17 +121,17 @@ Prepared prepare_reference(const Mesh& mesh, const PrepareOptions& options) {
     for (size_t f = 0; f < polygons.size(); ++f)
         for (int k = 0; k < 3; ++k) soup.faces[f][k] = uint32_t(polygons[f][k]);
 
-    if (!PMP::orient_polygon_soup(points, polygons)) {
-        std::string detail;
-        const Rejection why = classify_unorientable(soup, options, detail);
-        return rejected(std::move(out), why, detail);
-    }
+    std::string detail;
+    const Rejection unusable = check_orientable(soup, detail);
+    if (unusable != Rejection::none) return rejected(std::move(out), unusable, detail);
+    if (!PMP::orient_polygon_soup(points, polygons))
+        return rejected(std::move(out), Rejection::non_manifold_vertex,
+                        "orienting the soup needs a vertex duplicated (CGAL orient_polygon_soup)");
     for (size_t f = 0; f < polygons.size(); ++f) {
         const Triangle before = soup.faces[f];
         for (int k = 0; k < 3; ++k) soup.faces[f][k] = uint32_t(polygons[f][k]);
         r.faces_flipped += !same_cyclic_order(before, soup.faces[f]);
     }
-    std::string detail;
     const Rejection why = check_oriented_manifold(soup, &detail);
     if (why != Rejection::none) return rejected(std::move(out), why, detail);
     out.mesh = std::move(soup);
