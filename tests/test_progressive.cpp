@@ -71,18 +71,18 @@ void expect_valid_progressive(const QuantizedMesh& input, Engine engine, size_t 
 
 size_t base_faces(const Mesh& m, Engine e) { return simplify(prepared(m), e).base.faces.size(); }
 
-class BothEngines : public ::testing::TestWithParam<Engine> {};
+class EveryEngine : public ::testing::TestWithParam<Engine> {};
 
 }  // namespace
 
-TEST_P(BothEngines, OctahedronEndsAsTetrahedron) {
+TEST_P(EveryEngine, OctahedronEndsAsTetrahedron) {
     const ProgressiveMesh pm = simplify(prepared(gen::octahedron()), GetParam());
     EXPECT_EQ(pm.base.faces.size(), 4u);
     EXPECT_EQ(pm.splits.size(), 2u);
     for (const VSplit& s : pm.splits) EXPECT_FALSE(s.is_boundary());
 }
 
-TEST_P(BothEngines, OpenFanEndsAsOneTriangle) {
+TEST_P(EveryEngine, OpenFanEndsAsOneTriangle) {
     const ProgressiveMesh pm = simplify(prepared(gen::open_fan(6)), GetParam());
     EXPECT_EQ(pm.base.faces.size(), 1u);
     size_t boundary = 0;
@@ -90,17 +90,17 @@ TEST_P(BothEngines, OpenFanEndsAsOneTriangle) {
     EXPECT_GT(boundary, 0u);
 }
 
-TEST_P(BothEngines, TwoComponentsEndAsTetrahedronAndTriangle) {
+TEST_P(EveryEngine, TwoComponentsEndAsTetrahedronAndTriangle) {
     EXPECT_EQ(base_faces(gen::combine(gen::octahedron(), gen::open_fan(5), {3, 0, 0}), GetParam()), 5u);
 }
 
-TEST_P(BothEngines, TorusCannotReachATetrahedron) {
+TEST_P(EveryEngine, TorusCannotReachATetrahedron) {
     const ProgressiveMesh pm = simplify(prepared(gen::torus(12, 8)), GetParam());
     EXPECT_GT(pm.base.faces.size(), 4u);
     EXPECT_EQ(checks::component_topology(pm.base), (std::vector<checks::ComponentTopology>{{0, 0}}));
 }
 
-TEST_P(BothEngines, ValidAtEveryLevelAndExact) {
+TEST_P(EveryEngine, ValidAtEveryLevelAndExact) {
     for (const Mesh& m : {gen::octahedron(), gen::icosphere(2), gen::torus(16, 10), gen::grid(8), gen::open_fan(9),
                           gen::open_fan(40),  // a centre of degree 40: corner blocks grow several times
                           gen::combine(gen::icosphere(1), gen::grid(4), {3, 0, 0})}) {
@@ -109,12 +109,12 @@ TEST_P(BothEngines, ValidAtEveryLevelAndExact) {
     }
 }
 
-TEST_P(BothEngines, SphereReachesTetrahedronAtHighResolution) {
+TEST_P(EveryEngine, SphereReachesTetrahedronAtHighResolution) {
     const ProgressiveMesh pm = simplify(prepared(gen::icosphere(3), 1024), GetParam());
     EXPECT_EQ(pm.base.faces.size(), 4u);
 }
 
-TEST_P(BothEngines, ReportCountsTheCollapsesAndTimesThePhasesWithinTheCall) {
+TEST_P(EveryEngine, ReportCountsTheCollapsesAndTimesThePhasesWithinTheCall) {
     const QuantizedMesh m = prepared(gen::icosphere(3), 1024);
     SimplifyReport report;
     report.collapses = 12345, report.setup_seconds = report.collapse_seconds = 1e9;  // must be reset
@@ -127,12 +127,13 @@ TEST_P(BothEngines, ReportCountsTheCollapsesAndTimesThePhasesWithinTheCall) {
     EXPECT_LE(report.setup_seconds + report.collapse_seconds, elapsed);
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, BothEngines, ::testing::Values(Engine::fast, Engine::cgal),
+INSTANTIATE_TEST_SUITE_P(Engines, EveryEngine, ::testing::Values(Engine::fast, Engine::cgal, Engine::reference),
                          [](const auto& p) { return std::string(to_string(p.param)); });
 
 TEST(Engine, NamesRoundTrip) {
     EXPECT_EQ(engine_from_string("fast"), Engine::fast);
     EXPECT_EQ(engine_from_string("cgal"), Engine::cgal);
+    EXPECT_EQ(engine_from_string("reference"), Engine::reference);
     EXPECT_THROW(engine_from_string("qem"), Error);
 }
 
@@ -140,6 +141,7 @@ TEST(Simplify, RejectsANonManifoldInput) {
     QuantizedMesh m = prepared(gen::octahedron());
     std::swap(m.faces[0][1], m.faces[0][2]);
     EXPECT_THROW(simplify(m), Error);
+    EXPECT_THROW(simplify(m, Engine::reference), Error);
 }
 
 // ---- the split rule on hand-made cases --------------------------------------------------------
