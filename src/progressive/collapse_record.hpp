@@ -1,14 +1,16 @@
-// What the CGAL-based engines share: recording each collapse of CGAL's edge_collapse as a split, and
-// turning the collapsed Surface_mesh and the records into a progressive mesh.
+// What the CGAL-based engines share: running CGAL's edge_collapse with each collapse recorded as a
+// split, and turning the collapsed Surface_mesh and the records into a progressive mesh.
 #pragma once
 
 #include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <algorithm>
 #include <vector>
 
 #include "pmtok/progressive.hpp"
 #include "progressive/surface_mesh.hpp"
+#include "util/stopwatch.hpp"
 
 namespace pmtok {
 
@@ -46,6 +48,21 @@ inline ProgressiveMesh progressive_from_collapses(const SurfaceMesh& sm, std::ve
     std::reverse(collapses.begin(), collapses.end());  // in place: no second copy at the peak
     pm.splits = std::move(collapses);
     return pm;
+}
+
+// edge_collapse on `sm` with `params` and a recorder added; the report's setup time runs from `start`.
+template <typename Stop, typename Params>
+ProgressiveMesh record_edge_collapse(SurfaceMesh& sm, const Stop& stop, const Params& params, uint32_t bins,
+                                     SteadyClock::time_point start, SimplifyReport& report) {
+    std::vector<VSplit> collapses;
+    CollapseRecorder recorder;
+    recorder.collapses = &collapses;
+    report.setup_seconds = seconds_since(start);
+    const auto collapse_start = SteadyClock::now();
+    CGAL::Surface_mesh_simplification::edge_collapse(sm, stop, params.visitor(recorder));
+    report.collapse_seconds = seconds_since(collapse_start);
+    report.collapses = collapses.size();
+    return progressive_from_collapses(sm, std::move(collapses), bins);
 }
 
 }  // namespace pmtok

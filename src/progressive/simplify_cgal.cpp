@@ -1,14 +1,13 @@
 // The cgal engine: CGAL's edge_collapse with Garland-Heckbert plane costs, the cheaper endpoint as
 // placement, Bounded_normal_change_placement around it, and no stop before exhaustion, on pmtok's own
 // prepared mesh. (simplify_reference.cpp is the reference's exact configuration.)
-#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>  // first: the policies rely on its declarations
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 
 #include "progressive/collapse_record.hpp"
 #include "progressive/engines.hpp"
 #include "util/fp.hpp"  // refuses -ffast-math; CGAL's arithmetic relies on -ffp-contract=off (docs/format.md)
-#include "util/stopwatch.hpp"
 
 namespace SMS = CGAL::Surface_mesh_simplification;
 
@@ -42,16 +41,9 @@ ProgressiveMesh simplify_cgal(const QuantizedMesh& mesh, SimplifyReport& report)
     SurfaceMesh sm = build_surface_mesh(mesh);
     Policies policies(sm);
     SMS::Bounded_normal_change_placement<CheaperEndpoint> placement(CheaperEndpoint{&policies});
-    std::vector<VSplit> collapses;
-    CollapseRecorder recorder;
-    recorder.collapses = &collapses;
-    report.setup_seconds = seconds_since(start);
-    const auto collapse_start = SteadyClock::now();
-    SMS::edge_collapse(sm, NeverStop{},
-                       CGAL::parameters::get_cost(policies.get_cost()).get_placement(placement).visitor(recorder));
-    report.collapse_seconds = seconds_since(collapse_start);
-    report.collapses = collapses.size();
-    return progressive_from_collapses(sm, std::move(collapses), mesh.bins);
+    return record_edge_collapse(sm, NeverStop{},
+                                CGAL::parameters::get_cost(policies.get_cost()).get_placement(placement), mesh.bins,
+                                start, report);
 }
 
 }  // namespace pmtok

@@ -8,7 +8,7 @@
 //   constrained variant of Euler::collapse_edge, which keeps other edges than the plain one;
 // - the stop predicate ends at a single triangle.
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>  // first: the policies rely on its declarations
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_plane_policies.h>
 
@@ -18,7 +18,6 @@
 #include "progressive/collapse_record.hpp"
 #include "progressive/engines.hpp"
 #include "util/fp.hpp"  // refuses -ffast-math; CGAL's arithmetic relies on -ffp-contract=off (docs/format.md)
-#include "util/stopwatch.hpp"
 
 namespace SMS = CGAL::Surface_mesh_simplification;
 
@@ -91,19 +90,11 @@ ProgressiveMesh simplify_reference(const QuantizedMesh& mesh, SimplifyReport& re
     SurfaceMesh sm = build_from_soup(mesh);
     EndpointPolicies policies(sm);
     SMS::Bounded_normal_change_placement<EndpointPolicies> placement(policies);
-    std::vector<VSplit> collapses;
-    CollapseRecorder recorder;
-    recorder.collapses = &collapses;
-    report.setup_seconds = seconds_since(start);
-    const auto collapse_start = SteadyClock::now();
-    SMS::edge_collapse(sm, StopAtTriangle{},
-                       CGAL::parameters::visitor(recorder)
-                           .edge_is_constrained_map(NoConstrainedEdge{})
-                           .get_cost(policies)
-                           .get_placement(placement));
-    report.collapse_seconds = seconds_since(collapse_start);
-    report.collapses = collapses.size();
-    return progressive_from_collapses(sm, std::move(collapses), mesh.bins);
+    return record_edge_collapse(sm, StopAtTriangle{},
+                                CGAL::parameters::edge_is_constrained_map(NoConstrainedEdge{})
+                                    .get_cost(policies)
+                                    .get_placement(placement),
+                                mesh.bins, start, report);
 }
 
 }  // namespace pmtok
