@@ -565,4 +565,9 @@ TEST(Cli, ReferenceEngineInEveryCommand) {
     EXPECT_EQ(parse_json(slurp(dir.file("out/run.json")))["engine"], "reference");
     r = pmtok_run(dir, "encode " + quote(kData + "/teapot.obj") + " --engine reference -o teapot.json");
     EXPECT_EQ(r.code, 3) << r.err;  // the reference rejects it too
+    for (const std::string& command : {"encode " + quote(kBunny) + " -o r.json", "dataset " + quote(kBunny) + " -o rd"}) {
+        r = pmtok_run(dir, command + " --engine reference --repair");  // the reference cleans its own way
+        EXPECT_EQ(r.code, 1) << command << "\n" << r.err;
+        EXPECT_NE(r.err.find("--engine reference"), std::string::npos) << r.err;
+    }
 }

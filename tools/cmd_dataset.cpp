@@ -32,7 +32,9 @@ void parse_slice(const std::string& text, DatasetOptions& o) {
 int run_dataset(DatasetCommand& c) {
     if (!c.slice.empty()) parse_slice(c.slice, c.options);
     c.options.engine = engine_from_string(c.engine);
-    const EncodeOptions repair = with_repair({}, c.repair);  // the one place the flag is read
+    EncodeOptions engine_only;
+    engine_only.engine = c.options.engine;
+    const EncodeOptions repair = with_repair(engine_only, c.repair);  // the one place the flag is read
     c.options.repair = repair.repair;
     c.options.repair_method = repair.repair_method;
     c.options.repair_max = repair.repair_max;

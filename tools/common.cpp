@@ -74,6 +74,8 @@ EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair) {
     o.repair = !repair.method.empty();
     if (o.repair && !parse_repair_method(repair.method, o.repair_method))
         throw Failure(kExitUsage, "--repair: unknown method " + repair.method + " (use cut or remove)");
+    if (o.repair && o.engine == Engine::reference)  // the library refuses it too, per mesh
+        throw Failure(kExitUsage, "--repair: not available with --engine reference (it cleans as the reference does)");
     o.repair_max = repair.max;
     return o;
 }
