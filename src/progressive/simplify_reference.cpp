@@ -5,8 +5,9 @@
 // - the placement picks an endpoint by the quadric along the edge when that vanishes (see
 //   EndpointQuadrics::construct_optimal_point);
 // - an edge-constraint map that constrains nothing is passed: it makes CGAL collapse through the
-//   constrained variant of Euler::collapse_edge, which keeps other edges than the plain one;
+//   constrained variant of Euler::collapse_edge, which may keep other edges than the plain one;
 // - the stop predicate ends at a single triangle.
+// The last two change no dev-corpus sequence (docs/format.md §3.1) but are the reference's.
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>  // first: the policies rely on its declarations
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
