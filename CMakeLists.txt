@@ -63,7 +63,8 @@ target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL
 target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen nlohmann_json::nlohmann_json
                       Threads::Threads)
 set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
-set_source_files_properties(src/progressive/simplify_cgal.cpp PROPERTIES COMPILE_OPTIONS "${PMTOK_NO_FALSE_UNINITIALIZED}")
+set_source_files_properties(src/progressive/simplify_cgal.cpp src/progressive/simplify_reference.cpp
+                            PROPERTIES COMPILE_OPTIONS "${PMTOK_NO_FALSE_UNINITIALIZED}")
 
 # ---- the command-line tool ---------------------------------------------------------------------
 find_package(CLI11 REQUIRED)
