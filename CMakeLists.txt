@@ -39,10 +39,12 @@ find_package(TinyGLTF REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)  # PNG strips (src/pictures)
 
 # ---- the library -------------------------------------------------------------------------------
 file(GLOB_RECURSE PMTOK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(pmtok ${PMTOK_SOURCES})
+include(cmake/ViewerAssets.cmake)  # the page and three.js that pmtok view writes
+add_library(pmtok ${PMTOK_SOURCES} ${PMTOK_VIEWER_ASSETS})
 add_library(pmtok::pmtok ALIAS pmtok)
 target_include_directories(pmtok
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -54,7 +56,7 @@ target_compile_features(pmtok PUBLIC cxx_std_17)
 target_compile_options(pmtok PRIVATE ${PMTOK_WARNINGS} -ffp-contract=off)
 target_compile_definitions(pmtok PRIVATE PMTOK_VERSION="${PROJECT_VERSION}" CGAL_DISABLE_GMP=1)
 target_link_libraries(pmtok PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF Eigen3::Eigen nlohmann_json::nlohmann_json
-                      Threads::Threads)
+                      ZLIB::ZLIB Threads::Threads)
 set_target_properties(pmtok PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 4x4 matrices that CGAL's quadrics use.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -7,11 +7,12 @@ target_compile_options(pmtok_tests PRIVATE ${PMTOK_WARNINGS})
 target_include_directories(pmtok_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(pmtok_tests PRIVATE
   PMTOK_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  PMTOK_JS_DIR="${CMAKE_SOURCE_DIR}/js"
   PMTOK_CORPUS_DIR="${CMAKE_SOURCE_DIR}/../shared/corpus"
   PMTOK_CLI="$<TARGET_FILE:pmtok_cli>"
   PMTOK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pmtok_tests PRIVATE pmtok GTest::gtest GTest::gtest_main OpenMeshCore
-                      CGAL::CGAL TinyGLTF::TinyGLTF Threads::Threads)
+                      CGAL::CGAL TinyGLTF::TinyGLTF ZLIB::ZLIB Threads::Threads)
 add_dependencies(pmtok_tests pmtok_cli)
 include(GoogleTest)
 gtest_discover_tests(pmtok_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -23,3 +24,14 @@ if(PMTOK_SANITIZE)
 endif()
 # The golden meshes' generators (sin, cos, sqrt) must give the same inputs on every build of the tests.
 set_source_files_properties(test_determinism.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+# The view page in headless Chromium, driven by playwright-core (js/, npm ci): exit 77 is a skip.
+find_program(PMTOK_NODE node)
+if(PMTOK_NODE)
+  add_test(NAME view_page_chromium
+           COMMAND ${PMTOK_NODE} ${CMAKE_SOURCE_DIR}/js/test_view.mjs $<TARGET_FILE:pmtok_cli>
+                   ${CMAKE_SOURCE_DIR}/data/bunny.obj ${CMAKE_CURRENT_BINARY_DIR}/view_page_chromium)
+  set_tests_properties(view_page_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+else()
+  message(STATUS "node not found: the view page's Chromium test is not registered")
+endif()

@@ -35,34 +35,11 @@ const std::string kBunny = kData + "/bunny.obj";
 struct TempDir : pmtok::testing::TempDir {
     TempDir() : pmtok::testing::TempDir("pmtok-cli") {}
 };
+using pmtok::testing::CliRun;
+using pmtok::testing::pmtok_run;
+using pmtok::testing::quote;
 using pmtok::testing::slurp;
 using pmtok::testing::spit;
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-struct CliRun {
-    int code = -1;
-    std::string out, err;
-};
-
-// Runs `pmtok ARGS` (args already quoted as needed) in `cwd`, capturing stdout and stderr.
-CliRun pmtok_run(const TempDir& dir, const std::string& args) {
-    const std::string out = dir.file(".stdout"), err = dir.file(".stderr");
-    const std::string cmd = "cd " + quote(dir.path().string()) + " && " + quote(PMTOK_CLI) + " " + args + " > " +
-                            quote(out) + " 2> " + quote(err) + " < /dev/null";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-}
 
 void write_obj(const std::string& path, const Mesh& m) {
     std::ofstream out(path);

@@ -1,10 +1,12 @@
-// Small helpers shared by the tests: temporary directories, whole-file reads and writes, and the
-// check that a call throws pmtok::Error of one kind with a given reason.
+// Small helpers shared by the tests: temporary directories, whole-file reads and writes, the check
+// that a call throws pmtok::Error of one kind with a given reason, and running the pmtok binary.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -57,5 +59,39 @@ inline void spit(const std::string& path, const std::string& bytes) {
     std::ofstream out(path, std::ios::binary);
     out.write(bytes.data(), std::streamsize(bytes.size()));
 }
+
+// ---- running the built pmtok binary (PMTOK_CLI) -------------------------------------------------
+#ifdef PMTOK_CLI
+
+inline std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+struct CliRun {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs a shell command in `dir`, capturing stdout and stderr.
+inline CliRun run_in(const TempDir& dir, const std::string& command) {
+    const std::string out = dir.file(".stdout"), err = dir.file(".stderr");
+    const std::string cmd =
+        "cd " + quote(dir.path().string()) + " && " + command + " > " + quote(out) + " 2> " + quote(err) + " < /dev/null";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    std::filesystem::remove(out);
+    std::filesystem::remove(err);
+    return r;
+}
+
+// Runs `pmtok ARGS` (args already quoted as needed) in `dir`.
+inline CliRun pmtok_run(const TempDir& dir, const std::string& args) { return run_in(dir, quote(PMTOK_CLI) + " " + args); }
+
+#endif
 
 }  // namespace pmtok::testing

@@ -30,6 +30,7 @@ enum ExitCode : int {
     kExitInput = 2,     // an input cannot be read or an output cannot be written
     kExitRejected = 3,  // the single input mesh was rejected
     kExitMismatch = 4,  // verification failed
+    kExitUnavailable = 5,  // this build lacks what the command needs (pmtok view without three.js)
 };
 
 // Ends a command with an exit code; `what()` is the message without the "pmtok: " prefix.
@@ -59,6 +60,7 @@ Command add_roundtrip(CLI::App& parent);
 Command add_stats(CLI::App& parent);
 Command add_lod(CLI::App& parent);
 Command add_dataset(CLI::App& parent);  // tools/cmd_dataset.cpp
+Command add_view(CLI::App& parent);     // tools/cmd_view.cpp
 
 // ---- options shared by several subcommands -----------------------------------------------------
 CLI::Option* add_bins_option(CLI::App& app, uint32_t& bins);

@@ -34,12 +34,12 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     const std::string exit_codes =
         "Exit codes: 0 success, 1 usage error, 2 input unreadable or output unwritable, 3 the input mesh "
-        "was rejected, 4 verification failed.";
+        "was rejected, 4 verification failed, 5 this build lacks the feature (view without three.js).";
     app.footer(exit_codes);  // inherited by the subcommands
 
     std::vector<Command> commands = {add_info(app),      add_encode(app), add_decode(app),
                                      add_roundtrip(app), add_stats(app),  add_lod(app),
-                                     add_dataset(app)};
+                                     add_dataset(app),   add_view(app)};
     app.footer(exit_codes + "\nRun 'pmtok SUBCOMMAND --help' for the options of a subcommand.");
 
     // CLI11 reports a misspelt subcommand as "a subcommand is required"; name it instead.

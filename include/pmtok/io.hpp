@@ -74,4 +74,16 @@ uint64_t content_hash(const std::string& path);
 // write .glb), a face index outside the positions, or more than 2^32 - 1 positions.
 void write_mesh(const std::string& path, const Mesh& mesh);
 
+// One level of detail for write_lod_glb: its mesh and the glTF node's name.
+struct LodLevel {
+    std::string name;
+    Mesh mesh;
+};
+
+// Writes levels of detail, given from coarse to fine, as one .glb (docs/format.md, "One GLB with every
+// level"): node 0 holds the finest level and is the scene's only node; it names the coarser levels'
+// nodes, finest first, in the MSFT_lod extension, with switching hints in extras.MSFT_screencoverage.
+// Atomic and throwing like write_mesh (the checks apply to every level).
+void write_lod_glb(const std::string& path, const std::vector<LodLevel>& levels);
+
 }  // namespace pmtok

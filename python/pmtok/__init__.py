@@ -81,10 +81,46 @@ def levels(tokens, *, bins=128, every=1):
         yield pm.level(n)
 
 
+def plot_levels(tokens, k=5, *, bins=128):
+    """Draws ``k`` levels of detail side by side and returns the matplotlib ``Figure``.
+
+    The levels are those ``pmtok lod --levels k`` writes: level ``round(i * n / (k - 1))`` for
+    ``i = 0 … k - 1`` of the ``n`` vsplits (``k = 1``: the finest level alone), each drawn once
+    (coinciding levels are merged). Each axes is 3-D, titled ``"level L: F faces"``, in grid
+    coordinates with equal aspect. Needs matplotlib (Debian ``python3-matplotlib``), imported only
+    here; the figure is not attached to pyplot, so it works without a display
+    (``fig.savefig("levels.png")``).
+    """
+    if k < 1:
+        raise ValueError("k: must be at least 1")
+    from matplotlib.figure import Figure  # lazily: import pmtok must not need matplotlib
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    pm = ProgressiveMesh.from_tokens(tokens, bins)
+    n = pm.num_splits
+    chosen = [n] if k == 1 else sorted({(i * n + (k - 1) // 2) // (k - 1) for i in range(k)})
+    face_counts = pm.level_face_counts()
+    fig = Figure(figsize=(3 * len(chosen), 3.2))
+    for column, level in enumerate(chosen):
+        vertices, faces = pm.level(level)
+        ax = fig.add_subplot(1, len(chosen), column + 1, projection="3d")
+        # Grid y is up in the meshes pmtok reads; matplotlib's 3-D up is z.
+        xyz = vertices[:, [0, 2, 1]].astype(float)
+        ax.add_collection3d(Poly3DCollection(xyz[faces], facecolor=(0.43, 0.59, 0.78), edgecolor=(0.2, 0.3, 0.4),
+                                             linewidth=0.1))
+        ax.set_xlim(0, bins)
+        ax.set_ylim(0, bins)
+        ax.set_zlim(0, bins)
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_axis_off()
+        ax.set_title(f"level {level}: {int(face_counts[level])} faces")
+    return fig
+
+
 __all__ = [
     "Augmentation", "BatchDecoder", "Decoder", "EncodeResult", "ProgressiveMesh", "__version__",
     "build_dataset", "content_hash", "decode", "dequantize", "encode", "encode_bytes", "encode_file",
-    "expand_inputs", "levels", "random_augmentation", "read_mesh", "read_mesh_bytes", "read_token_file",
+    "expand_inputs", "levels", "plot_levels", "random_augmentation", "read_mesh", "read_mesh_bytes", "read_token_file",
     "truncate_tokens", "verify", "vocabulary", "write_mesh", "write_token_file", "errors", "PmtokError", "ReadError",
     "ParseError", "UnsupportedError", "InvalidArgumentError", "InvalidSequenceError", "MeshRejected",
     "PAD", "BOS", "EOS", "SEP", "NIL", "COORD_OFFSET",

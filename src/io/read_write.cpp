@@ -253,8 +253,10 @@ uint64_t content_hash(const std::string& path) {
     return h;
 }
 
-void write_mesh(const std::string& path, const Mesh& mesh) {
-    const MeshFormat format = format_from_path(path);
+namespace {
+
+// What every writer assumes: 32-bit indices that name positions.
+void check_writable(const std::string& path, const Mesh& mesh) {
     const size_t n = mesh.positions.size();
     if (n > UINT32_MAX) io::fail(ErrorKind::invalid_argument, path, "too many positions to write");
     for (size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -266,6 +268,13 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
             }
         }
     }
+}
+
+}  // namespace
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+    const MeshFormat format = format_from_path(path);
+    check_writable(path, mesh);
     std::string bytes;
     switch (format) {
         case MeshFormat::obj: bytes = io::encode_obj(mesh); break;
@@ -280,6 +289,13 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
                      "unknown file extension for writing (expected " + writable_extensions() + ")");
     }
     write_file_atomically(path, bytes);
+}
+
+void write_lod_glb(const std::string& path, const std::vector<LodLevel>& levels) {
+    if (format_from_path(path) != MeshFormat::glb)
+        io::fail(ErrorKind::invalid_argument, path, "levels of detail are written to one .glb only");
+    for (const LodLevel& level : levels) check_writable(path, level.mesh);
+    write_file_atomically(path, io::encode_lod_glb(levels));
 }
 
 }  // namespace pmtok
