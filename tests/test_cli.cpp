@@ -116,7 +116,7 @@ TEST(Cli, VersionAndHelp) {
     r = pmtok_run(dir, "--help");
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos);
-    for (const char* sub : {"info", "encode", "decode", "roundtrip", "stats", "lod"}) {
+    for (const char* sub : {"info", "encode", "decode", "roundtrip", "stats", "lod", "view"}) {
         r = pmtok_run(dir, std::string(sub) + " --help");
         EXPECT_EQ(r.code, 0) << sub;
         EXPECT_NE(r.out.find(std::string("pmtok ") + sub), std::string::npos) << sub << "\n" << r.out;

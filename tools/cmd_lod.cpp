@@ -127,7 +127,8 @@ int run_lod(const LodOptions& o) {
 Command add_lod(CLI::App& parent) {
     auto o = std::make_shared<LodOptions>();
     CLI::App* app = parent.add_subcommand(
-        "lod", "Write levels of detail M0..M of one mesh as DIR/<stem>-lod<NN>-<faces>f.<ext>");
+        "lod", "Write levels of detail M0..M of one mesh as DIR/<stem>-lod<NN>-<faces>f.<ext>, as one .glb "
+               "(--single) or as a captioned PNG strip (--strip)");
     app->add_option("mesh", o->input, "The mesh file")->required();
     app->add_option("-o,--output", o->dir, "Output directory (created when missing); with --single, the .glb file");
     CLI::Option* levels = app->add_option("--levels", o->levels, "K evenly spaced levels from M0 to M inclusive")
