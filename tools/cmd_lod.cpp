@@ -86,16 +86,7 @@ int run_lod(const LodOptions& o) {
     if (o.single && o.dir.empty()) throw Failure(kExitUsage, "lod: --single needs -o FILE.glb");
     if (o.single && o.format_opt->count() > 0 && o.format != "glb")
         throw Failure(kExitUsage, "lod: --single writes one .glb (--format glb), not ." + o.format);
-    check_single_mesh_path(o.input);
-    EncodeResult r;
-    try {
-        r = encode_file(o.input, encode_options(o.bins, o.engine, 0));
-    } catch (const Error& e) {
-        throw Failure(kExitInput, with_path(o.input, e.what()));
-    }
-    if (!r.accepted())
-        throw Failure(kExitRejected, o.input + ": rejected: " + to_string(r.prepared.rejection) +
-                                         (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"));
+    EncodeResult r = encode_single_mesh(o.input, encode_options(o.bins, o.engine, 0));
 
     const ProgressiveMesh& pm = r.progressive;
     const size_t n = pm.splits.size();

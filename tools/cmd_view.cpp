@@ -20,19 +20,7 @@ struct ViewOptions {
 
 // The progressive mesh of a mesh file (encoded) or of a token file (decoded), by the extension.
 ProgressiveMesh progressive_of(const ViewOptions& o) {
-    if (is_mesh_path(o.input)) {
-        check_single_mesh_path(o.input);
-        EncodeResult r;
-        try {
-            r = encode_file(o.input, encode_options(o.bins, o.engine, 0));
-        } catch (const Error& e) {
-            throw Failure(kExitInput, with_path(o.input, e.what()));
-        }
-        if (!r.accepted())
-            throw Failure(kExitRejected, o.input + ": rejected: " + to_string(r.prepared.rejection) +
-                                             (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"));
-        return std::move(r.progressive);
-    }
+    if (is_mesh_path(o.input)) return encode_single_mesh(o.input, encode_options(o.bins, o.engine, 0)).progressive;
     try {
         const TokenFile file = read_token_file(o.input, o.bins);
         try {

@@ -78,6 +78,20 @@ EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair) {
     return o;
 }
 
+EncodeResult encode_single_mesh(const std::string& path, const EncodeOptions& options) {
+    check_single_mesh_path(path);
+    EncodeResult r;
+    try {
+        r = encode_file(path, options);
+    } catch (const Error& e) {
+        throw Failure(kExitInput, with_path(path, e.what()));
+    }
+    if (!r.accepted())
+        throw Failure(kExitRejected, path + ": rejected: " + to_string(r.prepared.rejection) +
+                                         (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"));
+    return r;
+}
+
 EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens) {
     EncodeOptions o;
     o.bins = bins;

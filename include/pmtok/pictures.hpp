@@ -1,9 +1,9 @@
 // Pictures of the level-of-detail chain: a PNG strip of levels side by side (pmtok lod --strip).
 //
 // Why a software rasterizer rather than a screenshot of the HTML viewer in headless Chromium: a strip
-// is a few flat-shaded triangles per pixel, which 200 lines of C++ draw in milliseconds, the same
-// bytes on every machine (no GPU, driver or browser version in the loop), with zlib as the only
-// dependency; tests can compare pixels exactly.
+// is a few thousand flat-shaded triangles, which 150 lines of C++ draw in milliseconds wherever pmtok
+// runs, with zlib as the only dependency and no GPU, driver or browser in the loop: the same input
+// gives the same pixels, so tests can compare them exactly.
 #pragma once
 
 #include <cstdint>
