@@ -341,3 +341,13 @@ TEST(ViewPage, BadInputsExitWithTheirCodes) {
     EXPECT_EQ(pmtok_run(dir, "view " + quote(kBunny)).code, 1);  // -o is required
     EXPECT_FALSE(fs::exists(dir.file("a.html")));
 }
+
+TEST(Levels, EvenlySpacedAsLodPicksThem) {
+    using V = std::vector<size_t>;
+    EXPECT_EQ(evenly_spaced_levels(1835, 5), (V{0, 459, 918, 1376, 1835}));  // the bunny's lod files
+    EXPECT_EQ(evenly_spaced_levels(10, 3), (V{0, 5, 10}));
+    EXPECT_EQ(evenly_spaced_levels(2, 5), (V{0, 1, 2}));  // coinciding levels once
+    EXPECT_EQ(evenly_spaced_levels(7, 1), (V{7}));
+    EXPECT_EQ(evenly_spaced_levels(0, 3), (V{0}));
+    EXPECT_EQ(evenly_spaced_levels(5, 0), V{});
+}

@@ -95,10 +95,8 @@ int run_lod(const LodOptions& o) {
     std::vector<size_t> chosen;
     if (o.faces_opt->count() > 0) {
         for (const size_t budget : o.faces) chosen.push_back(finest_level_within(faces, budget));
-    } else if (o.levels == 1) {
-        chosen.push_back(n);
     } else {
-        for (size_t i = 0; i < o.levels; ++i) chosen.push_back((i * n + (o.levels - 1) / 2) / (o.levels - 1));
+        chosen = evenly_spaced_levels(n, o.levels);
     }
     std::sort(chosen.begin(), chosen.end());
     chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());

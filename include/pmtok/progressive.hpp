@@ -135,6 +135,10 @@ GridTransform random_grid_transform(const ProgressiveMesh& pm, uint64_t seed, ui
 // with at most `max_faces` faces (M0 when even M0 has more).
 std::vector<size_t> level_face_counts(const ProgressiveMesh& pm);
 size_t finest_level_within(const std::vector<size_t>& level_face_counts, size_t max_faces);
+// `count` levels evenly spaced from M0 to Mn for n = `splits`, as pmtok lod --levels picks them: level
+// round(i·n/(count−1)) for i = 0 … count−1 (count 1: Mn alone), ascending, each once (fewer when n + 1 <
+// count). Empty for count 0.
+std::vector<size_t> evenly_spaced_levels(size_t splits, size_t count);
 
 // Equality of two meshes as sets of oriented faces over positions (face order, vertex order and the
 // starting corner of each face do not matter). bins must agree.

@@ -97,8 +97,7 @@ def plot_levels(tokens, k=5, *, bins=128):
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     pm = ProgressiveMesh.from_tokens(tokens, bins)
-    n = pm.num_splits
-    chosen = [n] if k == 1 else sorted({(i * n + (k - 1) // 2) // (k - 1) for i in range(k)})
+    chosen = pm.evenly_spaced_levels(k)
     face_counts = pm.level_face_counts()
     fig = Figure(figsize=(3 * len(chosen), 3.2))
     for column, level in enumerate(chosen):

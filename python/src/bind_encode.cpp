@@ -355,6 +355,12 @@ during training; ``augmentation=`` of encode() instead transforms before simplif
             },
             "Face count of every level M0 .. M.")
         .def(
+            "evenly_spaced_levels",
+            [](const ProgressiveMesh& pm, size_t count) { return evenly_spaced_levels(pm.splits.size(), count); },
+            py::arg("count"),
+            "The levels pmtok lod --levels count picks: round(i * n / (count - 1)) for i < count, ascending, "
+            "each once (count 1: the finest alone).")
+        .def(
             "transformed",
             [](const ProgressiveMesh& pm, int quarter_turns, const py::object& scale, const py::object& shift) {
                 const GridTransform t = grid_transform(quarter_turns, scale, shift);

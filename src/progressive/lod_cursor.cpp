@@ -113,4 +113,14 @@ size_t finest_level_within(const std::vector<size_t>& level_face_counts, size_t 
     return it == level_face_counts.begin() ? 0 : size_t(it - level_face_counts.begin()) - 1;
 }
 
+std::vector<size_t> evenly_spaced_levels(size_t splits, size_t count) {
+    std::vector<size_t> levels;
+    if (count == 1) levels.push_back(splits);
+    for (size_t i = 0; count > 1 && i < count; ++i) {
+        const size_t level = (i * splits + (count - 1) / 2) / (count - 1);
+        if (levels.empty() || levels.back() != level) levels.push_back(level);  // ascending in i
+    }
+    return levels;
+}
+
 }  // namespace pmtok
