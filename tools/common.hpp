@@ -30,6 +30,7 @@ enum ExitCode : int {
     kExitInput = 2,     // an input cannot be read or an output cannot be written
     kExitRejected = 3,  // the single input mesh was rejected
     kExitMismatch = 4,  // verification failed
+    kExitUnavailable = 5,  // this build lacks what the command needs (pmtok view without three.js)
 };
 
 // Ends a command with an exit code; `what()` is the message without the "pmtok: " prefix.
@@ -59,6 +60,7 @@ Command add_roundtrip(CLI::App& parent);
 Command add_stats(CLI::App& parent);
 Command add_lod(CLI::App& parent);
 Command add_dataset(CLI::App& parent);  // tools/cmd_dataset.cpp
+Command add_view(CLI::App& parent);     // tools/cmd_view.cpp
 
 // ---- options shared by several subcommands -----------------------------------------------------
 CLI::Option* add_bins_option(CLI::App& app, uint32_t& bins);
@@ -81,6 +83,9 @@ std::vector<InputPath> expand_mesh_inputs(const std::vector<std::string>& args);
 
 // A mesh path for single-mesh commands: rejects a directory with exit code 2.
 void check_single_mesh_path(const std::string& path);
+// The one mesh of lod and view, encoded: Failure(kExitInput) when it cannot be read (or is a
+// directory), Failure(kExitRejected) naming the reason when cleaning rejects it.
+EncodeResult encode_single_mesh(const std::string& path, const EncodeOptions& options);
 
 // ---- the progress line ---------------------------------------------------------------------------
 // "\r[ 120/300] 40.1 meshes/s ETA 4s rejected 12" on stderr, only when stderr is a terminal and there
