@@ -205,3 +205,53 @@ TEST(Corpus, CutRepairKeepsMeshesWholeAndTheyRoundTrip) {
     EXPECT_GE(by_cut, by_remove);
     EXPECT_GE(cut_lossless * 10, by_cut * 9);  // >= 90% of repaired meshes lose no face
 }
+
+// Both schemes on the dev corpus: every compact sequence decodes back exactly (every level checked),
+// and the vertexregen sequences are the very bytes pmtok wrote before the compact scheme existed (a
+// checksum over all of them, taken with main's build before the change). Prints the compact
+// ratio per corpus source, the share of escaped t and of M0 (docs/performance.md quotes them).
+TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
+    const std::vector<std::string> files = corpus_files();
+    if (files.empty()) GTEST_SKIP() << "no corpus at " << PMTOK_CORPUS_DIR << "/dev";
+    uint64_t hash = 1469598103934665603ull;  // FNV-1a over (length as 8 bytes, tokens as u16 LE) per mesh
+    auto mix = [&](uint8_t b) { hash = (hash ^ b) * 1099511628211ull; };
+    struct Totals {
+        size_t faces = 0, tokens = 0, base_tokens = 0, vsplits = 0, escapes = 0, vertexregen = 0;
+    };
+    std::map<std::string, Totals> by_source;
+    size_t meshes = 0;
+    const fs::path dev = fs::path(PMTOK_CORPUS_DIR) / "dev";
+    for (const std::string& path : files) {
+        Mesh mesh;
+        try {
+            mesh = read_mesh(path);
+        } catch (const Error&) {
+            continue;
+        }
+        const EncodeResult r = encode_mesh(mesh);
+        if (!r.accepted()) continue;
+        ++meshes;
+        for (int i = 0; i < 8; ++i) mix(uint8_t(uint64_t(r.tokens.size()) >> (8 * i)));
+        for (Token t : r.tokens) mix(uint8_t(t)), mix(uint8_t(t >> 8));
+
+        const Vocabulary compact = Vocabulary::compact(r.prepared.mesh.bins);
+        SequenceStats st;
+        const std::vector<Token> tokens = serialize(r.progressive, compact, 0, &st);
+        const VerifyResult v = verify_roundtrip(tokens, compact, r.prepared.mesh);
+        EXPECT_TRUE(v.exact) << path << ": " << v.problem;
+        for (const std::string& source : {fs::relative(path, dev).begin()->string(), std::string("all")}) {
+            Totals& t = by_source[source];
+            t.faces += st.faces, t.tokens += st.tokens, t.base_tokens += st.base_tokens();
+            t.vsplits += st.vsplits, t.escapes += st.escapes, t.vertexregen += r.stats.tokens;
+        }
+    }
+    std::cout << "compact scheme on the dev corpus (" << meshes << " meshes), tokens / (9 * faces):\n";
+    for (const auto& [source, t] : by_source)
+        std::cout << "  " << source << ": compact " << double(t.tokens) / (9.0 * t.faces) << ", vertexregen "
+                  << double(t.vertexregen) / (9.0 * t.faces) << ", escaped t " << double(t.escapes) / t.vsplits
+                  << ", M0 share " << double(t.base_tokens) / t.tokens << ", tokens per vsplit (with <bos> <sep> <eos>) "
+                  << double(t.tokens - t.base_tokens) / t.vsplits << "\n";
+    EXPECT_EQ(meshes, 224u);
+    EXPECT_EQ(hash, 0xe6f3458f2ef6cec3ull) << "the vertexregen sequences of the dev corpus changed";
+    EXPECT_LE(double(by_source["all"].tokens) / (9.0 * by_source["all"].faces), 0.35);
+}

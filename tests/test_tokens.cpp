@@ -3,6 +3,7 @@
 #include <random>
 
 #include "generators.hpp"
+#include "mask_checks.hpp"
 #include "test_support.hpp"
 #include "pmtok/decoder.hpp"
 #include "pmtok/error.hpp"
@@ -11,6 +12,9 @@
 #include "pmtok/tokens.hpp"
 
 using namespace pmtok;
+using pmtok::testing::bit;
+using pmtok::testing::expect_mask_exact;
+using pmtok::testing::fed;
 
 namespace {
 
@@ -22,28 +26,6 @@ ProgressiveMesh encode_generated(const Mesh& m, uint32_t bins = 128) {
     const Prepared p = prepare(m, {bins});
     EXPECT_TRUE(p.accepted()) << p.detail;
     return simplify(p.mesh);
-}
-
-bool bit(const std::vector<uint64_t>& mask, Token t) { return (mask[t >> 6] >> (t & 63)) & 1; }
-
-Decoder fed(const std::vector<Token>& prefix, const Vocabulary& vocab = Vocabulary{}) {
-    Decoder d(vocab);
-    for (Token t : prefix) EXPECT_TRUE(d.feed(t).ok());
-    return d;
-}
-
-// The mask holds exactly the tokens the decoder accepts now; spot-checked against a real feed.
-void expect_mask_exact(const Decoder& d, const std::vector<Token>& prefix, bool with_feed) {
-    const std::vector<uint64_t> mask = d.allowed();
-    const Vocabulary& vocab = d.vocabulary();
-    for (size_t t = 0; t < vocab.size() + 3; ++t) {  // a few ids past the vocabulary too
-        const bool in_mask = t < vocab.size() && bit(mask, Token(t));
-        ASSERT_EQ(d.accepts(Token(t)), in_mask) << "token " << t << " after " << prefix.size() << " tokens";
-        if (with_feed) {
-            Decoder probe = fed(prefix, vocab);
-            ASSERT_EQ(probe.feed(Token(t)).ok(), in_mask) << "feed of token " << t << " after " << prefix.size();
-        }
-    }
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ struct DatasetCommand {
     std::string out;
     std::string slice;
     std::string engine = "fast";
+    std::string scheme = "vertexregen";
     bool json = false;
     DatasetOptions options;
     RepairOptions repair;
@@ -32,6 +33,7 @@ void parse_slice(const std::string& text, DatasetOptions& o) {
 int run_dataset(DatasetCommand& c) {
     if (!c.slice.empty()) parse_slice(c.slice, c.options);
     c.options.engine = engine_from_string(c.engine);
+    c.options.scheme = scheme_from_string(c.scheme);
     const EncodeOptions repair = with_repair({}, c.repair);  // the one place the flag is read
     c.options.repair = repair.repair;
     c.options.repair_method = repair.repair_method;
@@ -80,6 +82,7 @@ Command add_dataset(CLI::App& parent) {
     add_jobs_option(*app, o.jobs);
     add_bins_option(*app, o.bins);
     add_engine_option(*app, c->engine);
+    add_scheme_option(*app, c->scheme);
     add_max_tokens_option(*app, o.max_tokens);
     app->add_option("--max-faces", o.max_faces, "Skip inputs with more faces (0: no limit)")->capture_default_str();
     app->add_option("--shard-size", o.shard_size, "Meshes (input x variant) per shard")

@@ -16,6 +16,7 @@ struct EncodeCliOptions {
     std::string output = "-";
     uint32_t bins = 128;
     std::string engine = "fast";
+    std::string scheme = "vertexregen";
     size_t max_tokens = 0;
     std::string format;  // empty: from the output extension, json for stdout
 };
@@ -28,7 +29,7 @@ int run_encode(const EncodeCliOptions& o) {
     check_single_mesh_path(o.input);
     EncodeResult r;
     try {
-        r = encode_file(o.input, with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair));
+        r = encode_file(o.input, with_repair(encode_options(o.bins, o.engine, o.max_tokens, o.scheme), o.repair));
     } catch (const Error& e) {
         if (e.kind() == ErrorKind::too_long)
             throw Failure(kExitRejected, with_path(o.input, std::string("rejected: --max-tokens ") +
@@ -40,7 +41,7 @@ int run_encode(const EncodeCliOptions& o) {
         throw Failure(kExitRejected, o.input + ": rejected: " + to_string(r.prepared.rejection) +
                                          (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"));
     TokenFile file;
-    file.vocab = Vocabulary::reference(o.bins);
+    file.vocab = Vocabulary::for_scheme(scheme_from_string(o.scheme), o.bins);
     file.source = o.input;
     // Sequences depend on the version and the engine (docs/format.md), so the file says which made it.
     file.encoder = encoder_description(engine_from_string(o.engine));
@@ -65,6 +66,7 @@ Command add_encode(CLI::App& parent) {
     app->add_option("-o,--output", o->output, "Output token file; '-' is stdout")->capture_default_str();
     add_bins_option(*app, o->bins);
     add_engine_option(*app, o->engine);
+    add_scheme_option(*app, o->scheme);
     add_max_tokens_option(*app, o->max_tokens);
     add_repair_options(*app, o->repair);
     app->add_option("--format", o->format,

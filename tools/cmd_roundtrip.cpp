@@ -20,6 +20,7 @@ struct RoundtripOptions {
     std::string report;
     bool json = false;
     std::string engine = "fast";
+    std::string scheme = "vertexregen";
     uint32_t bins = 128;
     size_t max_tokens = 0;
 };
@@ -44,7 +45,7 @@ Json report_line(const std::string& path, const CheckedEncode& c) {
 }
 
 int run_roundtrip(const RoundtripOptions& o) {
-    const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair);
+    const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens, o.scheme), o.repair);
     const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
     CheckOptions check;
     check.verify = true;
@@ -139,6 +140,7 @@ Command add_roundtrip(CLI::App& parent) {
                     "seconds");
     app->add_flag("--json", o->json, "Print the summary as one JSON object");
     add_engine_option(*app, o->engine);
+    add_scheme_option(*app, o->scheme);
     add_bins_option(*app, o->bins);
     add_max_tokens_option(*app, o->max_tokens);
     add_repair_options(*app, o->repair);

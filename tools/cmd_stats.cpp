@@ -17,15 +17,16 @@ struct StatsOptions {
     unsigned jobs = 1;
     uint32_t bins = 128;
     std::string engine = "fast";
+    std::string scheme = "vertexregen";
     size_t max_tokens = 0;
 };
 
 int run_stats(const StatsOptions& o) {
-    const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens), o.repair);
+    const EncodeOptions eo = with_repair(encode_options(o.bins, o.engine, o.max_tokens, o.scheme), o.repair);
     const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
 
     size_t accepted = 0, errors = 0, rejected_total = 0;
-    size_t faces = 0, base_faces = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0;
+    size_t faces = 0, base_faces = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0, escapes = 0;
     double ratio_sum = 0;
     std::map<std::string, size_t> rejected;
     StageTimes times;
@@ -46,6 +47,7 @@ int run_stats(const StatsOptions& o) {
             vsplits += s.vsplits;
             boundary += s.boundary_vsplits;
             dropped += s.dropped_vsplits;
+            escapes += s.escapes;
             ratio_sum += s.meshxl_ratio();
         } else if (c.outcome == Outcome::rejected) {
             ++rejected_total;
@@ -66,6 +68,8 @@ int run_stats(const StatsOptions& o) {
     const double mean_base = ratio(double(base_faces), double(accepted));
     const double base_share = ratio(9.0 * double(base_faces), double(tokens));
     const double boundary_share = ratio(double(boundary), double(vsplits));
+    const bool compact = eo.scheme == Scheme::compact;
+    const double escape_share = ratio(double(escapes), double(vsplits));
 
     if (o.json) {
         Json j;
@@ -90,6 +94,11 @@ int run_stats(const StatsOptions& o) {
         j["mean_base_faces"] = rounded(mean_base, 3);
         j["base_share"] = rounded(base_share);
         j["boundary_share"] = rounded(boundary_share);
+        if (compact) {
+            j["scheme"] = to_string(eo.scheme);
+            j["escapes"] = escapes;
+            j["escape_share"] = rounded(escape_share);
+        }
         j["timing"] = to_json(times);
         print_json(j);
     } else {
@@ -98,12 +107,13 @@ int run_stats(const StatsOptions& o) {
         for (const auto& [reason, n] : rejected) std::printf("  rejected %-20s %zu\n", reason.c_str(), n);
         std::printf("\n%-32s %12s\n", "tokens relative to MeshXL", "ratio");
         std::printf("%-32s %12.4f\n", "MeshXL (9 per face)", 1.0);
-        std::printf("%-32s %12.4f\n", "pmtok", pmtok_ratio);
+        std::printf("%-32s %12.4f\n", compact ? "pmtok (compact scheme)" : "pmtok", pmtok_ratio);
         std::printf("%-32s %12.4f\n", "pmtok without half-edge", nohe_ratio);
         std::printf("\n%-32s %12.1f\n", "mean M faces", mean_faces);
         std::printf("%-32s %12.1f\n", "mean M0 faces", mean_base);
         std::printf("%-32s %11.2f%%\n", "M0 share of tokens", 100 * base_share);
         std::printf("%-32s %11.2f%%\n", "boundary vsplit share", 100 * boundary_share);
+        if (compact) std::printf("%-32s %11.2f%%\n", "escaped t share", 100 * escape_share);
         std::printf("\n%-32s %12.3f\n", "time read (s)", times.read);
         std::printf("%-32s %12.3f\n", "time prepare (s)", times.prepare);
         std::printf("%-32s %12.3f\n", "time simplify (s)", times.simplify);
@@ -125,6 +135,7 @@ Command add_stats(CLI::App& parent) {
     add_jobs_option(*app, o->jobs);
     add_bins_option(*app, o->bins);
     add_engine_option(*app, o->engine);
+    add_scheme_option(*app, o->scheme);
     add_max_tokens_option(*app, o->max_tokens);
     add_repair_options(*app, o->repair);
     return {app, [o] { return run_stats(*o); }};

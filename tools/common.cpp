@@ -45,6 +45,12 @@ CLI::Option* add_engine_option(CLI::App& app, std::string& engine) {
         ->capture_default_str();
 }
 
+CLI::Option* add_scheme_option(CLI::App& app, std::string& scheme) {
+    return app.add_option("--scheme", scheme, "Token scheme: vertexregen (the paper's layout) or compact (docs/format.md)")
+        ->check(CLI::IsMember({"vertexregen", "compact"}))
+        ->capture_default_str();
+}
+
 CLI::Option* add_jobs_option(CLI::App& app, unsigned& jobs) {
     jobs = default_jobs();
     return app.add_option("-j,--jobs", jobs, "Worker threads (default: hardware threads)")
@@ -78,10 +84,11 @@ EncodeOptions with_repair(EncodeOptions o, const RepairOptions& repair) {
     return o;
 }
 
-EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens) {
+EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens, const std::string& scheme) {
     EncodeOptions o;
     o.bins = bins;
     o.engine = engine_from_string(engine);
+    o.scheme = scheme_from_string(scheme);
     o.max_tokens = max_tokens;
     return o;
 }

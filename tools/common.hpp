@@ -63,6 +63,7 @@ Command add_dataset(CLI::App& parent);  // tools/cmd_dataset.cpp
 // ---- options shared by several subcommands -----------------------------------------------------
 CLI::Option* add_bins_option(CLI::App& app, uint32_t& bins);
 CLI::Option* add_engine_option(CLI::App& app, std::string& engine);
+CLI::Option* add_scheme_option(CLI::App& app, std::string& scheme);
 CLI::Option* add_jobs_option(CLI::App& app, unsigned& jobs);
 CLI::Option* add_max_tokens_option(CLI::App& app, size_t& max_tokens);
 // --repair[=cut|remove] and --repair-max, for the commands that encode (and info).
@@ -127,6 +128,7 @@ Json to_json(const StageTimes& t);
 // A double rounded to `digits` decimals, for stable output.
 double rounded(double x, int digits = 6);
 
-EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens);
+EncodeOptions encode_options(uint32_t bins, const std::string& engine, size_t max_tokens,
+                             const std::string& scheme = "vertexregen");
 
 }  // namespace pmtok::cli

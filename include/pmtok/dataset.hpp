@@ -15,12 +15,14 @@
 #include "pmtok/io.hpp"
 #include "pmtok/prepare.hpp"
 #include "pmtok/progressive.hpp"
+#include "pmtok/tokens.hpp"
 
 namespace pmtok {
 
 struct DatasetOptions {
     uint32_t bins = 128;
     Engine engine = Engine::fast;
+    Scheme scheme = Scheme::vertexregen;  // the token layout, recorded in vocab.json
     size_t max_faces = 0;         // skip inputs with more faces as read (0: no limit)
     size_t max_tokens = 0;        // truncate sequences to this length (0: no limit)
     size_t shard_size = 1000;     // (input, variant) units per shard

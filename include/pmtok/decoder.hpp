@@ -1,5 +1,6 @@
 // Replays tokens into meshes one token at a time and says which next tokens are valid, so a sampler
 // can mask a model's logits. The mesh after every completed vsplit is a valid oriented manifold.
+// The vocabulary's scheme (vertexregen or compact) says how the tokens are read.
 #pragma once
 
 #include <cstddef>
@@ -25,7 +26,7 @@ enum class DecodeError {
     invalid_base_mesh,   // at <sep>: M0 is not a valid oriented manifold
     not_canonical,       // at <sep>, with canonical_base on: M0 is not in canonical order
     eos_mid_split,       // <eos> inside a vsplit
-    s_not_vertex,        // the coordinates so far match no vertex
+    s_not_vertex,        // the coordinates so far match no vertex (compact: the number is no vertex's)
     l_not_neighbor,      // ... no neighbour of s (or <nil> where s is interior)
     r_not_neighbor,      // ... no valid r for this s and l
     t_occupied,          // ... only positions already taken
@@ -35,6 +36,9 @@ enum class DecodeError {
                          // a position or reuses a directed edge; only in a crowded grid), or with a
                          // token budget, every completion would touch M0 at a lone vertex
     over_budget,         // with DecoderOptions::max_tokens: the sequence could not end within the budget
+    t_off_grid,          // compact: the offset token puts t outside the grid
+    escape_in_reach,     // compact: t written as 3 coordinates although an offset token reaches it
+    lr_not_pair,         // compact: the (l, r) number is not below the count of pairs s's ring has
 };
 const char* to_string(DecodeError error);
 
@@ -42,8 +46,9 @@ struct DecoderOptions {
     bool canonical_base = false;  // reject an M0 that is not in canonical order (for dataset checks)
     // A token budget for sampling (0: none). The decoder then refuses, and the mask leaves out, every
     // token after which the sequence could not end with <eos> within max_tokens tokens: a face starts
-    // only with room for its 9 tokens, <sep> and <eos>; a vsplit only with room for 12 tokens (it may
-    // take 10) and <eos>. So that <sep> is possible after every face, M0 then stays an oriented
+    // only with room for its 9 tokens, <sep> and <eos>; a vsplit only with room for its most tokens
+    // (vertexregen: 12, though it may take 10; compact: 3 numbers of as many digits as the vertex
+    // count needs, and 3 for t) and <eos>. So that <sep> is possible after every face, M0 then stays an oriented
     // manifold face by face: a face must share an edge with M0 at each corner M0 already has (no
     // face may touch M0 at a lone vertex). Sequences that grow M0 through such a state are refused.
     size_t max_tokens = 0;
@@ -85,6 +90,7 @@ public:
     // The current mesh: during M0, the faces completed so far (positions merged); after <sep>, the
     // mesh after the last completed vsplit.
     QuantizedMesh mesh() const;
+    size_t face_count() const;  // mesh().faces.size(), without building the mesh
     // Re-proves that the mesh is still a valid oriented manifold after the last vsplit by checking
     // the star of every vertex it changed, in O(degree^2). The decoder guarantees this by
     // construction; verify_roundtrip calls it so datasets carry an independent proof.

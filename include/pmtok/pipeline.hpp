@@ -22,6 +22,7 @@ std::string encoder_description(Engine engine);
 struct EncodeOptions {
     uint32_t bins = 128;
     Engine engine = Engine::fast;
+    Scheme scheme = Scheme::vertexregen;  // the token layout (the vocabulary is Vocabulary::for_scheme)
     size_t max_tokens = 0;  // 0: no limit
     bool repair = false;    // see PrepareOptions::repair
     RepairMethod repair_method = RepairMethod::cut;

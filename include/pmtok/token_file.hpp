@@ -2,8 +2,10 @@
 //   json  {"format":"pmtok.tokens","version":1,"vocabulary":{...},"source":"...","stats":{...},"tokens":[...]}
 //   txt   token ids in decimal separated by single spaces, a newline at the end
 //   npy   a NumPy .npy file (format 1.0) holding a 1-D array of dtype '<u2'
-// Only the JSON format carries the vocabulary, the source and the statistics; txt and npy files are
-// read with the reference vocabulary (Vocabulary::reference(bins)) for bins given by the caller.
+// Only the JSON format carries the vocabulary (with its scheme), the source and the statistics; txt
+// and npy files name their scheme by their first token, each scheme's <bos>: they are read with
+// Vocabulary::compact(bins) when it is the compact <bos>, Vocabulary::reference(bins) otherwise, for
+// bins given by the caller.
 #pragma once
 
 #include <cstddef>
@@ -41,7 +43,8 @@ std::string format_token_file(const TokenFile& file, TokenFormat format);
 
 // Reads a token file of any of the three formats, detected by content: a JSON object, the NumPy magic
 // "\x93NUMPY", or whitespace-separated decimal integers. path "-" is stdin. txt and npy files get
-// Vocabulary::reference(bins). Throws pmtok::Error naming the file and the problem: io when it cannot
+// the vocabulary their first token names (see above). A JSON vocabulary of a scheme this pmtok does
+// not know is a parse error. Throws pmtok::Error naming the file and the problem: io when it cannot
 // be read, parse when it is malformed (bad JSON or fields, a value that is not an integer or exceeds
 // 65535, a bad npy header, truncated data), invalid_argument for bins outside [kMinBins, kMaxBins].
 // Ids outside the vocabulary are not an error here: the decoder reports them with their position.

@@ -1,7 +1,10 @@
-// Token sequences in the VertexRegen layout (docs/format.md):
+// Token sequences, in one of two schemes (docs/format.md), both
 //   <bos> M0 <sep> vsplit_0 ... vsplit_{n-1} <eos>
 // M0 is MeshXL style: 9 coordinate tokens per face (x, y, z of each corner) in canonical order.
-// A vsplit is s l r t, 3 coordinates each, with <nil> (one token) for a missing l or r.
+// vertexregen (the default, the paper's layout): a vsplit is s l r t, 3 coordinates each, with
+// <nil> (one token) for a missing l or r.
+// compact: s is a vertex number, l and r together one number (their places in s's ring), both as
+// digit tokens; t is one offset token from a point s, l and r give, or, when farther, 3 coordinates.
 #pragma once
 
 #include <cstddef>
@@ -15,38 +18,66 @@ namespace pmtok {
 
 using Token = uint16_t;
 
+enum class Scheme { vertexregen, compact };
+const char* to_string(Scheme scheme);
+// "vertexregen" or "compact"; throws pmtok::Error(invalid_argument) otherwise.
+Scheme scheme_from_string(const std::string& name);
+
 // Token ids. The reference layout (default): <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, and grid
 // value q is token q + 5; size bins + 5.
+// The compact scheme (Vocabulary::compact) keeps <pad> <eos> <sep> <nil> at 0, 2, 3, 4, never uses
+// id 1 (vertexregen's <bos>) and has its own <bos> 5, so the first token of any file names its
+// scheme; then the coordinates, the digits and the offsets (see the compact_* members).
 struct Vocabulary {
+    Scheme scheme = Scheme::vertexregen;
     uint32_t bins = 128;
     Token pad = 0, bos = 1, eos = 2, sep = 3, nil = 4;
     Token coord_offset = 5;  // grid value q is token coord_offset + q
+    // compact only: a number is written in base digit_base, most significant digit first, every
+    // digit but the last as a "high" token (high_offset + d), the last as a "low" one (low_offset + d).
+    uint32_t digit_base = 0;
+    Token low_offset = 0, high_offset = 0;
+    // compact only: t - anchor in [-delta_radius, delta_radius]^3 is one token from delta_offset.
+    uint32_t delta_radius = 0;
+    Token delta_offset = 0;
 
     static Vocabulary reference(uint32_t bins);
     // MeshXL's layout: coordinates first (q is token q), then <pad> <bos> <eos> <sep> <nil>.
     static Vocabulary coordinates_first(uint32_t bins);
+    // The compact scheme's layout for `bins`.
+    static Vocabulary compact(uint32_t bins);
+    // reference(bins) or compact(bins).
+    static Vocabulary for_scheme(Scheme scheme, uint32_t bins);
 
     size_t size() const;  // highest id + 1
     bool is_coord(Token t) const { return t >= coord_offset && uint32_t(t - coord_offset) < bins; }
     uint16_t value(Token t) const { return uint16_t(t - coord_offset); }  // precondition: is_coord(t)
     Token coord(uint16_t q) const { return Token(coord_offset + q); }
+    // compact only.
+    uint32_t delta_count() const { return (2 * delta_radius + 1) * (2 * delta_radius + 1) * (2 * delta_radius + 1); }
+    bool is_low(Token t) const { return t >= low_offset && uint32_t(t - low_offset) < digit_base; }
+    bool is_high(Token t) const { return t >= high_offset && uint32_t(t - high_offset) < digit_base; }
+    bool is_delta(Token t) const { return t >= delta_offset && uint32_t(t - delta_offset) < delta_count(); }
     // Throws pmtok::Error(invalid_argument) when ids collide or exceed 16 bits, or bins is out of range.
     void validate() const;
 
     std::string to_json() const;
-    // Throws pmtok::Error(parse) on malformed JSON or missing fields.
+    // Throws pmtok::Error(parse) on malformed JSON or missing fields, or a scheme this pmtok does not
+    // know; without a "scheme" field (files before it) the scheme is vertexregen.
     static Vocabulary from_json(const std::string& json);
     bool operator==(const Vocabulary& o) const;
 };
 
 // The statistics of one sequence; the paper's compression table is built from these.
 struct SequenceStats {
+    Scheme scheme = Scheme::vertexregen;
     size_t faces = 0;             // faces of the full mesh M
     size_t base_faces = 0;        // faces of M0
     size_t vsplits = 0;           // vsplits in the sequence (after truncation)
     size_t boundary_vsplits = 0;  // of which l or r is <nil>
     size_t dropped_vsplits = 0;   // removed by truncation
     size_t tokens = 0;            // sequence length including <bos>, <sep>, <eos>
+    size_t escapes = 0;           // compact: vsplits whose t is written as 3 coordinates
     bool truncated() const { return dropped_vsplits > 0; }
     size_t base_tokens() const { return 9 * base_faces; }
     // MeshXL needs 9 tokens per face of M.
@@ -58,7 +89,8 @@ struct SequenceStats {
         return 3 + base_tokens() + 15 * (vsplits - boundary_vsplits) + 13 * boundary_vsplits;
     }
     // {"faces", "base_faces", "vsplits", "boundary_vsplits", "dropped_vsplits", "tokens",
-    //  "meshxl_ratio", "without_halfedge_tokens"}: the form token files and the CLI report.
+    //  "meshxl_ratio", "without_halfedge_tokens"}, and for the compact scheme "escapes": the form
+    //  token files and the CLI report.
     std::string to_json() const;
 };
 // The fields of to_json(), in its order.
@@ -68,7 +100,7 @@ std::vector<Field> fields(const SequenceStats& stats);
 // faces rotated to start at their smallest index, faces sorted lexicographically.
 QuantizedMesh canonical_base(const QuantizedMesh& base);
 
-// Serializes a progressive mesh. With max_tokens > 0 the sequence keeps M0 and the longest prefix of
+// Serializes a progressive mesh in vocab.scheme. With max_tokens > 0 the sequence keeps M0 and the longest prefix of
 // whole vsplits that fits (including <eos>); throws pmtok::Error(too_long) when M0 alone does not fit.
 // Throws pmtok::Error(invalid_argument) when pm.base.bins differs from vocab.bins or a coordinate is
 // not below vocab.bins (its token would be another token's id).
@@ -81,7 +113,9 @@ std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab,
 // Error(invalid_sequence) when the tokens are not <bos> M0 <sep> vsplits <eos>.
 std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens);
 
-// The statistics serialize() would report, without building the sequence.
+// The statistics serialize() would report, without building the sequence (vertexregen; the compact
+// scheme's lengths depend on the meshes, so the second form replays them).
 SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens = 0);
+SequenceStats sequence_stats(const ProgressiveMesh& pm, Scheme scheme, size_t max_tokens = 0);
 
 }  // namespace pmtok

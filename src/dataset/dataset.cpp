@@ -66,6 +66,7 @@ UnitResult process(const std::string& path, uint32_t variant, const DatasetOptio
     EncodeOptions eo;
     eo.bins = o.bins;
     eo.engine = o.engine;
+    eo.scheme = o.scheme;
     eo.max_tokens = o.max_tokens;
     eo.repair = o.repair;
     eo.repair_method = o.repair_method;
@@ -130,6 +131,7 @@ Json run_identity(const std::vector<std::string>& inputs, const DatasetOptions& 
     j["inputs_hash"] = hex(h);
     j["bins"] = o.bins;
     j["engine"] = to_string(o.engine);
+    if (o.scheme != Scheme::vertexregen) j["scheme"] = to_string(o.scheme);  // runs before schemes still match
     j["max_faces"] = o.max_faces;
     j["max_tokens"] = o.max_tokens;
     j["shard_size"] = o.shard_size;
@@ -330,7 +332,7 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
     remove_temporaries(out_dir);
     const fs::path dir(out_dir);
     write_file_atomically((dir / "manifest.jsonl").string(), manifest);
-    write_file_atomically((dir / "vocab.json").string(), Json::parse(Vocabulary::reference(o.bins).to_json()).dump(2) + "\n");
+    write_file_atomically((dir / "vocab.json").string(), Json::parse(Vocabulary::for_scheme(o.scheme, o.bins).to_json()).dump(2) + "\n");
     Json s;
     s["format"] = "pmtok.dataset.summary";
     s["units"] = summary.units;

@@ -27,7 +27,7 @@ void encode_prepared(EncodeResult& r, const EncodeOptions& options) {
     r.progressive = simplify(r.prepared.mesh, options.engine);
     r.times.simplify = seconds_since(t);
     t = SteadyClock::now();
-    r.tokens = serialize(r.progressive, Vocabulary::reference(options.bins), options.max_tokens, &r.stats);
+    r.tokens = serialize(r.progressive, Vocabulary::for_scheme(options.scheme, options.bins), options.max_tokens, &r.stats);
     r.times.serialize = seconds_since(t);
 }
 
@@ -46,7 +46,7 @@ void finish_checked(CheckedEncode& c, const EncodeOptions& options, const CheckO
     try {
         const QuantizedMesh expected =
             r.stats.truncated() ? reconstruct(r.progressive, r.stats.vsplits) : r.prepared.mesh;
-        const VerifyResult v = verify_roundtrip(r.tokens, Vocabulary::reference(options.bins), expected);
+        const VerifyResult v = verify_roundtrip(r.tokens, Vocabulary::for_scheme(options.scheme, options.bins), expected);
         c.verified = v.exact;
         if (!v.exact) c.detail = v.problem.empty() ? "the decoded mesh differs" : v.problem;
     } catch (const Error& e) {  // our own sequence does not replay: that is a mismatch too

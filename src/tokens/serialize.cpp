@@ -5,6 +5,8 @@
 
 #include "pmtok/error.hpp"
 #include "pmtok/tokens.hpp"
+#include "tokens/base_tokens.hpp"
+#include "tokens/compact_layout.hpp"
 #include "util/huge_pages.hpp"
 
 namespace pmtok {
@@ -66,14 +68,16 @@ SequenceStats plan(const ProgressiveMesh& pm, size_t max_tokens) {
 
 std::vector<Field> fields(const SequenceStats& s) {
     auto count = [](const char* name, size_t n) { return Field{name, double(n), true}; };
-    return {count("faces", s.faces),
-            count("base_faces", s.base_faces),
-            count("vsplits", s.vsplits),
-            count("boundary_vsplits", s.boundary_vsplits),
-            count("dropped_vsplits", s.dropped_vsplits),
-            count("tokens", s.tokens),
-            Field{"meshxl_ratio", s.meshxl_ratio(), false},
-            count("without_halfedge_tokens", s.without_halfedge_tokens())};
+    std::vector<Field> out = {count("faces", s.faces),
+                              count("base_faces", s.base_faces),
+                              count("vsplits", s.vsplits),
+                              count("boundary_vsplits", s.boundary_vsplits),
+                              count("dropped_vsplits", s.dropped_vsplits),
+                              count("tokens", s.tokens),
+                              Field{"meshxl_ratio", s.meshxl_ratio(), false},
+                              count("without_halfedge_tokens", s.without_halfedge_tokens())};
+    if (s.scheme == Scheme::compact) out.push_back(count("escapes", s.escapes));
+    return out;
 }
 
 std::string SequenceStats::to_json() const {
@@ -87,40 +91,59 @@ std::string SequenceStats::to_json() const {
 
 SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens) { return plan(pm, max_tokens); }
 
-std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens,
-                             SequenceStats* stats) {
+void check_bins(const ProgressiveMesh& pm, const Vocabulary& vocab) {
     if (pm.base.bins != vocab.bins)
         throw Error(ErrorKind::invalid_argument, "the mesh has " + std::to_string(pm.base.bins) +
                                                      " bins, the vocabulary " + std::to_string(vocab.bins));
+}
+
+void append_point(std::vector<Token>& out, const Vocabulary& vocab, const GridPoint& p) {
+    for (uint16_t c : p) {
+        if (c >= vocab.bins)  // its id would be another token's, or none
+            throw Error(ErrorKind::invalid_argument, "coordinate " + std::to_string(c) + " is outside the grid of " +
+                                                         std::to_string(vocab.bins) + " bins");
+        out.push_back(vocab.coord(c));
+    }
+}
+
+void append_base(std::vector<Token>& out, const Vocabulary& vocab, const QuantizedMesh& canonical) {
+    out.push_back(vocab.bos);
+    for (const Triangle& f : canonical.faces)
+        for (uint32_t v : f) append_point(out, vocab, canonical.positions[v]);
+    out.push_back(vocab.sep);
+}
+
+SequenceStats sequence_stats(const ProgressiveMesh& pm, Scheme scheme, size_t max_tokens) {
+    if (scheme == Scheme::vertexregen) return plan(pm, max_tokens);
+    SequenceStats st;
+    serialize_compact(pm, Vocabulary::compact(pm.base.bins), max_tokens, &st);
+    return st;
+}
+
+std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens,
+                             SequenceStats* stats) {
+    check_bins(pm, vocab);
+    if (vocab.scheme == Scheme::compact) return serialize_compact(pm, vocab, max_tokens, stats);
     const SequenceStats st = plan(pm, max_tokens);
     std::vector<Token> out;
     reserve_huge(out, st.tokens);
-    auto point = [&](const GridPoint& p) {
-        for (uint16_t c : p) {
-            if (c >= vocab.bins)  // its id would be another token's, or none
-                throw Error(ErrorKind::invalid_argument, "coordinate " + std::to_string(c) +
-                                                             " is outside the grid of " + std::to_string(vocab.bins) + " bins");
-            out.push_back(vocab.coord(c));
-        }
-    };
-    out.push_back(vocab.bos);
-    const QuantizedMesh base = canonical_base(pm.base);
-    for (const Triangle& f : base.faces)
-        for (uint32_t v : f) point(base.positions[v]);
-    out.push_back(vocab.sep);
+    append_base(out, vocab, canonical_base(pm.base));
     for (size_t i = 0; i < st.vsplits; ++i) {
         const VSplit& v = pm.splits[i];
-        point(v.s);
-        v.has_l ? point(v.l) : out.push_back(vocab.nil);
-        v.has_r ? point(v.r) : out.push_back(vocab.nil);
-        point(v.t);
+        append_point(out, vocab, v.s);
+        v.has_l ? append_point(out, vocab, v.l) : out.push_back(vocab.nil);
+        v.has_r ? append_point(out, vocab, v.r) : out.push_back(vocab.nil);
+        append_point(out, vocab, v.t);
     }
     out.push_back(vocab.eos);
     if (stats) *stats = st;
     return out;
 }
 
-std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens) {
+namespace {
+
+// Where M0 ends in a whole sequence: the index just after <sep>. Throws as truncate_tokens does.
+size_t base_extent(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens) {
     auto bad = [](const std::string& what) { throw Error(ErrorKind::invalid_sequence, what); };
     const size_t n = tokens.size();
     if (n == 0 || tokens[0] != vocab.bos) bad("the sequence does not start with <bos>");
@@ -128,10 +151,19 @@ std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocab
     while (i < n && vocab.is_coord(tokens[i])) ++i;
     if (i == n || tokens[i] != vocab.sep || (i - 1) % 9 != 0 || i == 1)
         bad("token " + std::to_string(i) + ": expected M0 (9 coordinates per face) and <sep>");
-    size_t boundary = ++i;  // just after <sep>
-    if (boundary + 1 > max_tokens)
-        throw Error(ErrorKind::too_long, "M0 needs " + std::to_string(boundary + 1) + " tokens with <eos>, more than " +
+    ++i;  // just after <sep>
+    if (i + 1 > max_tokens)
+        throw Error(ErrorKind::too_long, "M0 needs " + std::to_string(i + 1) + " tokens with <eos>, more than " +
                                              std::to_string(max_tokens));
+    return i;
+}
+
+}  // namespace
+
+std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens) {
+    auto bad = [](const std::string& what) { throw Error(ErrorKind::invalid_sequence, what); };
+    const size_t n = tokens.size();
+    size_t i = base_extent(tokens, vocab, max_tokens), boundary = i;
     auto point = [&] {
         for (int k = 0; k < 3; ++k, ++i)
             if (i >= n || !vocab.is_coord(tokens[i])) bad("token " + std::to_string(i) + ": expected a coordinate");
@@ -141,7 +173,13 @@ std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocab
         else point();
     };
     while (i < n && tokens[i] != vocab.eos) {
-        point(), neighbour(), neighbour(), point();
+        if (vocab.scheme == Scheme::compact) {
+            const size_t end = compact::split_end(tokens, i, vocab);
+            if (end == 0) bad("token " + std::to_string(i) + ": expected a compact vsplit (s, lr, t)");
+            i = end;
+        } else {
+            point(), neighbour(), neighbour(), point();
+        }
         if (i + 1 > max_tokens) break;  // this vsplit and <eos> do not fit
         boundary = i;
     }

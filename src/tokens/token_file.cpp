@@ -178,6 +178,19 @@ TokenFile parse_json(const std::string& bytes, const std::string& name) {
     return f;
 }
 
+// The first token of a txt or npy file names its scheme: each has its own <bos>.
+Vocabulary vocabulary_of_bare_tokens(const std::vector<Token>& tokens, const std::string& name, uint32_t bins) {
+    const Vocabulary reference = Vocabulary::reference(bins);
+    if (tokens.empty() || tokens[0] == reference.bos) return reference;
+    try {
+        const Vocabulary compact = Vocabulary::compact(bins);
+        if (tokens[0] == compact.bos) return compact;
+    } catch (const Error& e) {
+        fail(ErrorKind::invalid_argument, name, e.what());
+    }
+    return reference;  // not a sequence start of either scheme: the decoder names the problem at token 0
+}
+
 }  // namespace
 
 const char* to_string(TokenFormat format) {
@@ -233,16 +246,11 @@ TokenFile parse_token_file(const std::string& bytes, const std::string& name, ui
                                                      std::to_string(kMinBins) + ", " + std::to_string(kMaxBins) + "]");
     switch (detect_token_format(bytes)) {
         case TokenFormat::json: return parse_json(bytes, name);
-        case TokenFormat::npy: {
-            TokenFile f;
-            f.vocab = Vocabulary::reference(bins);
-            f.tokens = parse_npy_u16(bytes, name);
-            return f;
-        }
+        case TokenFormat::npy:
         case TokenFormat::txt: {
             TokenFile f;
-            f.vocab = Vocabulary::reference(bins);
-            f.tokens = parse_txt(bytes, name);
+            f.tokens = detect_token_format(bytes) == TokenFormat::npy ? parse_npy_u16(bytes, name) : parse_txt(bytes, name);
+            f.vocab = vocabulary_of_bare_tokens(f.tokens, name, bins);
             return f;
         }
     }

@@ -10,6 +10,49 @@
 
 namespace pmtok {
 
+const char* to_string(Scheme scheme) {
+    switch (scheme) {
+        case Scheme::vertexregen: return "vertexregen";
+        case Scheme::compact: return "compact";
+    }
+    return "unknown";
+}
+
+Scheme scheme_from_string(const std::string& name) {
+    if (name == "vertexregen") return Scheme::vertexregen;
+    if (name == "compact") return Scheme::compact;
+    throw Error(ErrorKind::invalid_argument, "unknown token scheme '" + name + "' (vertexregen or compact)");
+}
+
+namespace {
+// The compact layout's constants (docs/format.md): a digit base that writes vertex numbers below
+// 65536 in two tokens and the (l, r) pair of a vertex of degree up to 16 in one, and offsets up to
+// 4 cells per axis (77% of t on the dev corpus).
+constexpr uint32_t kCompactDigitBase = 256;
+constexpr uint32_t kCompactDeltaRadius = 4;
+}  // namespace
+
+Vocabulary Vocabulary::compact(uint32_t bins) {
+    Vocabulary v;
+    v.scheme = Scheme::compact;
+    v.bins = bins;
+    v.bos = 5;
+    v.coord_offset = 6;
+    v.digit_base = kCompactDigitBase;
+    v.delta_radius = kCompactDeltaRadius;
+    const uint32_t low = 6 + bins, high = low + v.digit_base, delta = high + v.digit_base;
+    if (delta + v.delta_count() > 65536)
+        throw Error(ErrorKind::invalid_argument, "vocabulary: the compact scheme's ids exceed 16 bits for " +
+                                                     std::to_string(bins) + " bins");
+    v.low_offset = Token(low), v.high_offset = Token(high), v.delta_offset = Token(delta);
+    v.validate();
+    return v;
+}
+
+Vocabulary Vocabulary::for_scheme(Scheme scheme, uint32_t bins) {
+    return scheme == Scheme::compact ? compact(bins) : reference(bins);
+}
+
 Vocabulary Vocabulary::reference(uint32_t bins) {
     Vocabulary v;
     v.bins = bins;
@@ -27,8 +70,11 @@ Vocabulary Vocabulary::coordinates_first(uint32_t bins) {
 }
 
 size_t Vocabulary::size() const {
-    return std::max<size_t>({size_t(coord_offset) + bins, size_t(pad) + 1, size_t(bos) + 1, size_t(eos) + 1,
-                             size_t(sep) + 1, size_t(nil) + 1});
+    const size_t special = std::max<size_t>({size_t(coord_offset) + bins, size_t(pad) + 1, size_t(bos) + 1,
+                                             size_t(eos) + 1, size_t(sep) + 1, size_t(nil) + 1});
+    if (scheme != Scheme::compact) return special;
+    return std::max<size_t>({special, size_t(low_offset) + digit_base, size_t(high_offset) + digit_base,
+                             size_t(delta_offset) + delta_count()});
 }
 
 void Vocabulary::validate() const {
@@ -44,13 +90,33 @@ void Vocabulary::validate() const {
         for (int j = 0; j < i; ++j)
             if (special[i] == special[j]) throw Error(ErrorKind::invalid_argument, "vocabulary: two special tokens share an id");
     }
+    if (scheme != Scheme::compact) return;
+    if (digit_base < 2 || delta_radius < 1 || delta_radius > 15)
+        throw Error(ErrorKind::invalid_argument, "vocabulary: compact digit_base must be >= 2 and delta_radius in [1, 15]");
+    // The ranges [offset, offset + length) must fit 16 bits and not overlap each other or a special id.
+    const std::pair<size_t, size_t> ranges[] = {{coord_offset, bins}, {low_offset, digit_base},
+                                                {high_offset, digit_base}, {delta_offset, delta_count()}};
+    for (size_t i = 0; i < 4; ++i) {
+        const auto [lo, n] = ranges[i];
+        if (lo + n > 65536) throw Error(ErrorKind::invalid_argument, "vocabulary: compact ids exceed 16 bits");
+        for (Token t : special)
+            if (t >= lo && t < lo + n) throw Error(ErrorKind::invalid_argument, "vocabulary: a special id falls in a token range");
+        for (size_t j = 0; j < i; ++j)
+            if (lo < ranges[j].first + ranges[j].second && ranges[j].first < lo + n)
+                throw Error(ErrorKind::invalid_argument, "vocabulary: two compact token ranges overlap");
+    }
 }
 
 std::string Vocabulary::to_json() const {
     nlohmann::ordered_json j;
+    j["scheme"] = to_string(scheme);
     j["bins"] = bins;
     j["pad"] = pad, j["bos"] = bos, j["eos"] = eos, j["sep"] = sep, j["nil"] = nil;
     j["coord_offset"] = coord_offset;
+    if (scheme == Scheme::compact) {
+        j["digit_base"] = digit_base, j["low_offset"] = low_offset, j["high_offset"] = high_offset;
+        j["delta_radius"] = delta_radius, j["delta_offset"] = delta_offset;
+    }
     j["size"] = size();
     return j.dump();
 }
@@ -73,9 +139,22 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
             throw Error(ErrorKind::parse, std::string("vocabulary: '") + name + "' is out of range");
         out = static_cast<T>(x);
     };
+    if (j.is_object() && j.contains("scheme")) {
+        if (!j["scheme"].is_string()) throw Error(ErrorKind::parse, "vocabulary: 'scheme' is not a string");
+        const std::string name = j["scheme"].get<std::string>();
+        if (name == "vertexregen") v.scheme = Scheme::vertexregen;
+        else if (name == "compact") v.scheme = Scheme::compact;
+        else
+            throw Error(ErrorKind::parse, "vocabulary: unknown token scheme '" + name +
+                                              "' (this pmtok reads vertexregen and compact)");
+    }
     field("bins", v.bins);
     field("pad", v.pad), field("bos", v.bos), field("eos", v.eos), field("sep", v.sep), field("nil", v.nil);
     field("coord_offset", v.coord_offset);
+    if (v.scheme == Scheme::compact) {
+        field("digit_base", v.digit_base), field("low_offset", v.low_offset), field("high_offset", v.high_offset);
+        field("delta_radius", v.delta_radius), field("delta_offset", v.delta_offset);
+    }
     try {
         v.validate();
     } catch (const Error& e) {
@@ -85,7 +164,9 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
 }
 
 bool Vocabulary::operator==(const Vocabulary& o) const {
-    return bins == o.bins && pad == o.pad && bos == o.bos && eos == o.eos && sep == o.sep && nil == o.nil &&
+    return scheme == o.scheme && digit_base == o.digit_base && low_offset == o.low_offset &&
+           high_offset == o.high_offset && delta_radius == o.delta_radius && delta_offset == o.delta_offset &&
+           bins == o.bins && pad == o.pad && bos == o.bos && eos == o.eos && sep == o.sep && nil == o.nil &&
            coord_offset == o.coord_offset;
 }
 

@@ -1,0 +1,228 @@
+// The compact split phase (docs/format.md, "The compact scheme"): s as a vertex number, l and r as
+// one number (their places in s's canonical ring, <nil> included), t as one offset token from the
+// anchor or, beyond the offsets' reach, 3 coordinates. Numbers are digit tokens: high* low, no
+// leading zero. Every number below its bound is valid, so a number's check is a range check.
+#include <algorithm>
+
+#include "decoder/mask_bits.hpp"
+#include "decoder/split_phase.hpp"
+#include "tokens/compact_layout.hpp"
+
+namespace pmtok {
+namespace {
+
+constexpr uint32_t kNil = ReplayMesh::kNil;
+
+class CompactSplits final : public SplitPhase {
+public:
+    using SplitPhase::SplitPhase;
+
+    DecodeError check(Token t) const override {
+        if (field_ == Field::t) return check_t(t);
+        if (!vocab_.is_low(t) && !vocab_.is_high(t)) return DecodeError::unexpected_token;
+        if (field_ == Field::lr) return number_ok(t, pairs_) ? DecodeError::none : DecodeError::lr_not_pair;
+        if (digits_ == 0 && grid_full()) return DecodeError::grid_full;
+        return number_ok(t, mesh_.positions().size()) ? DecodeError::none : DecodeError::s_not_vertex;
+    }
+
+    void advance(Token t) override {
+        if (field_ == Field::t) return advance_t(t);
+        if (vocab_.is_high(t)) {
+            value_ = value_ * vocab_.digit_base + (t - vocab_.high_offset);
+            ++digits_;
+            return;
+        }
+        const uint64_t v = value_ * vocab_.digit_base + (t - vocab_.low_offset);
+        value_ = 0, digits_ = 0;
+        if (field_ == Field::s) {
+            s_ = uint32_t(v);
+            compact::canonical_ring(mesh_, s_, ring_, ring_boundary_);
+            pairs_ = compact::pair_count(ring_.size(), ring_boundary_);
+            field_ = Field::lr;
+            return;
+        }
+        size_t a = 0, b = 0;
+        compact::pair_places(ring_.size(), ring_boundary_, v, a, b);
+        l_ = a < ring_.size() ? ring_[a] : kNil;
+        r_ = b < ring_.size() ? ring_[b] : kNil;
+        const GridPoint* lp = l_ != kNil ? &mesh_.positions()[l_] : nullptr;
+        const GridPoint* rp = r_ != kNil ? &mesh_.positions()[r_] : nullptr;
+        anchor_ = compact::anchor(mesh_.positions()[s_], lp, rp);
+        field_ = Field::t;
+    }
+
+    void fill(uint64_t* mask) const override {
+        switch (field_) {
+            case Field::s:
+                if (digits_ == 0 && grid_full()) return;
+                return allow_number(mask, mesh_.positions().size());
+            case Field::lr: return allow_number(mask, pairs_);
+            case Field::t: return fill_t(mask);
+        }
+    }
+
+    bool at_boundary() const override { return field_ == Field::s && digits_ == 0; }
+
+    size_t max_split_tokens() const override {
+        // s is below the vertex count n and the pair below (n + 1) * n; t takes at most 3 tokens.
+        auto digits = [&](uint64_t n) {
+            size_t k = 1;
+            for (n /= vocab_.digit_base; n > 0; n /= vocab_.digit_base) ++k;
+            return k;
+        };
+        const uint64_t n = mesh_.positions().size();
+        return digits(n) + digits((n + 1) * n) + 3;
+    }
+
+    bool bulk(const std::vector<Token>& tokens, size_t from) override {
+        for (size_t i = from; i < tokens.size(); ++i) {
+            if (tokens[i] == vocab_.eos) return at_boundary() && i + 1 == tokens.size();
+            if (check(tokens[i]) != DecodeError::none) return false;
+            advance(tokens[i]);
+        }
+        return false;
+    }
+
+private:
+    enum class Field { s, lr, t };
+
+    // ---- numbers -----------------------------------------------------------------------------
+    // Whether digit token t extends the number read so far towards some value below n. A high digit
+    // needs a value with at least one more digit, the least of which is its prefix q times the base.
+    bool number_ok(Token t, uint64_t n) const {
+        const uint64_t base = vocab_.digit_base;
+        if (vocab_.is_low(t)) return value_ * base + (t - vocab_.low_offset) < n;
+        const uint64_t h = t - vocab_.high_offset;
+        if (digits_ == 0 && h == 0) return false;  // no leading zero: one spelling per number
+        return (value_ * base + h) * base < n;
+    }
+
+    void allow_number(uint64_t* mask, uint64_t n) const {
+        const uint64_t base = vocab_.digit_base, first = value_ * base;  // the low digits give first + d
+        if (n > first) allow_range(mask, vocab_.low_offset, vocab_.low_offset + std::min(base, n - first));
+        if (n == 0) return;
+        const uint64_t q_max = (n - 1) / base, h_min = digits_ == 0 ? 1 : 0;  // prefixes q with q * base < n
+        if (q_max < first + h_min) return;
+        allow_range(mask, vocab_.high_offset + h_min, vocab_.high_offset + std::min(base - 1, q_max - first) + 1);
+    }
+
+    // ---- t -----------------------------------------------------------------------------------
+    int32_t radius() const { return int32_t(vocab_.delta_radius); }
+    const GridPoint& sp() const { return anchor_; }  // the offsets' centre
+    bool near(int axis, int32_t c) const { return std::abs(c - int32_t(sp()[axis])) <= radius(); }
+    // Cells of the offsets' box on `axis` that are on the grid.
+    int32_t lo(int axis) const { return std::max(0, int32_t(sp()[axis]) - radius()); }
+    int32_t hi(int axis) const { return std::min(int32_t(vocab_.bins) - 1, int32_t(sp()[axis]) + radius()); }
+    int32_t span(int axis) const { return hi(axis) - lo(axis) + 1; }
+    uint32_t column_in_box(uint16_t x, uint16_t y) const {  // occupied cells of column (x, y) in the box's z range
+        uint32_t k = 0;
+        for (uint16_t z : occupancy_.column(x, y)) k += near(2, z);
+        return k;
+    }
+
+    // A free cell outside the box exists in plane x / column (x, y): the escape may go on.
+    bool escape_x_ok(uint16_t x) const {
+        const uint64_t cells = uint64_t(vocab_.bins) * vocab_.bins, taken = occupancy_.in_plane(x);
+        const uint64_t box = near(0, x) ? uint64_t(span(1)) * span(2) : 0;
+        if (taken + box < cells) return true;
+        uint64_t taken_in_box = 0;
+        if (box)
+            for (int32_t y = lo(1); y <= hi(1); ++y) taken_in_box += column_in_box(x, uint16_t(y));
+        return cells - box > taken - taken_in_box;
+    }
+    bool escape_y_ok(uint16_t x, uint16_t y) const {
+        const uint64_t taken = occupancy_.in_column(x, y), box = near(0, x) && near(1, y) ? uint64_t(span(2)) : 0;
+        if (taken + box < vocab_.bins) return true;
+        return vocab_.bins - box > taken - (box ? column_in_box(x, y) : 0);
+    }
+
+    DecodeError check_t(Token t) const {
+        if (tk_ == 0 && vocab_.is_delta(t)) {
+            const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
+            GridPoint p;
+            for (int a = 0; a < 3; ++a) {
+                const int32_t c = int32_t(sp()[a]) + d[a];
+                if (c < 0 || c >= int32_t(vocab_.bins)) return DecodeError::t_off_grid;
+                p[a] = uint16_t(c);
+            }
+            return mesh_.find(p) == kNil ? DecodeError::none : DecodeError::t_occupied;
+        }
+        if (!vocab_.is_coord(t)) return DecodeError::unexpected_token;
+        const uint16_t c = vocab_.value(t);
+        switch (tk_) {
+            case 0: return escape_x_ok(c) ? DecodeError::none : DecodeError::t_occupied;
+            case 1: return escape_y_ok(pending_[0], c) ? DecodeError::none : DecodeError::t_occupied;
+            default:
+                if (near(0, pending_[0]) && near(1, pending_[1]) && near(2, c)) return DecodeError::escape_in_reach;
+                return mesh_.find({pending_[0], pending_[1], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
+        }
+    }
+
+    void advance_t(Token t) {
+        GridPoint p;
+        if (vocab_.is_delta(t)) {
+            const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
+            for (int a = 0; a < 3; ++a) p[a] = uint16_t(int32_t(sp()[a]) + d[a]);
+        } else if (tk_ < 2) {
+            pending_[tk_++] = vocab_.value(t);
+            return;
+        } else {
+            p = {pending_[0], pending_[1], vocab_.value(t)};
+        }
+        SplitPhase::apply(s_, l_, r_, p);
+        field_ = Field::s;
+        tk_ = 0;
+        s_ = l_ = r_ = kNil;
+    }
+
+    // The offset token of d, which has one (within the radius).
+    Token delta_token(int32_t dx, int32_t dy, int32_t dz) const {
+        return Token(vocab_.delta_offset + compact::delta_index(vocab_, {dx, dy, dz}));
+    }
+
+    void fill_t(uint64_t* mask) const {
+        const GridPoint& s = sp();
+        if (tk_ == 0) {
+            for (int32_t x = lo(0); x <= hi(0); ++x)
+                for (int32_t y = lo(1); y <= hi(1); ++y) {
+                    const int32_t dx = x - s[0], dy = y - s[1];
+                    // The row's tokens are consecutive.
+                    allow_range(mask, delta_token(dx, dy, lo(2) - s[2]), size_t(delta_token(dx, dy, hi(2) - s[2])) + 1);
+                    for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
+                        if (near(2, z)) forbid(mask, delta_token(dx, dy, int32_t(z) - s[2]));
+                }
+            for (uint32_t x = 0; x < vocab_.bins; ++x)
+                if (escape_x_ok(uint16_t(x))) allow(mask, vocab_.coord(uint16_t(x)));
+            return;
+        }
+        if (tk_ == 1) {
+            for (uint32_t y = 0; y < vocab_.bins; ++y)
+                if (escape_y_ok(pending_[0], uint16_t(y))) allow(mask, vocab_.coord(uint16_t(y)));
+            return;
+        }
+        allow_coords(mask, vocab_);
+        for (uint16_t z : occupancy_.column(pending_[0], pending_[1])) forbid(mask, vocab_.coord(z));
+        if (near(0, pending_[0]) && near(1, pending_[1]))
+            for (int32_t z = lo(2); z <= hi(2); ++z) forbid(mask, vocab_.coord(uint16_t(z)));
+    }
+
+    Field field_ = Field::s;
+    uint64_t value_ = 0;  // the digits of the number being read, so far
+    int digits_ = 0;      // how many
+    std::vector<uint32_t> ring_;  // s's neighbours from the canonical start
+    bool ring_boundary_ = false;
+    uint64_t pairs_ = 0;          // how many (l, r) numbers s's ring has
+    uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
+    GridPoint anchor_{};
+    uint16_t pending_[2] = {};  // t's escape coordinates so far
+    int tk_ = 0;                // how many
+};
+
+}  // namespace
+
+std::unique_ptr<SplitPhase> make_compact_splits(const Vocabulary& vocab, const QuantizedMesh& base,
+                                                GridOccupancy occupancy) {
+    return std::make_unique<CompactSplits>(vocab, base, std::move(occupancy));
+}
+
+}  // namespace pmtok

@@ -1,0 +1,71 @@
+#include "tokens/compact_layout.hpp"
+
+#include <algorithm>
+
+namespace pmtok::compact {
+
+void append_number(std::vector<Token>& out, const Vocabulary& vocab, uint64_t value) {
+    Token digits[64];
+    int n = 0;
+    digits[n++] = Token(vocab.low_offset + value % vocab.digit_base);
+    for (value /= vocab.digit_base; value > 0; value /= vocab.digit_base)
+        digits[n++] = Token(vocab.high_offset + value % vocab.digit_base);
+    while (n > 0) out.push_back(digits[--n]);
+}
+
+void canonical_ring(const ReplayMesh& mesh, uint32_t s, std::vector<uint32_t>& ring, bool& boundary) {
+    mesh.ring(s, ring, boundary);
+    if (!boundary) std::rotate(ring.begin(), std::min_element(ring.begin(), ring.end()), ring.end());
+}
+
+uint64_t pair_count(size_t ring_size, bool boundary) {
+    const uint64_t m = ring_size + (boundary ? 1 : 0);
+    return m * (m - 1);
+}
+
+uint64_t pair_number(size_t ring_size, bool boundary, size_t l_place, size_t r_place) {
+    const uint64_t m = ring_size + (boundary ? 1 : 0);
+    return uint64_t(l_place) * (m - 1) + (r_place + m - l_place) % m - 1;
+}
+
+void pair_places(size_t ring_size, bool boundary, uint64_t number, size_t& l_place, size_t& r_place) {
+    const uint64_t m = ring_size + (boundary ? 1 : 0);
+    l_place = size_t(number / (m - 1));
+    r_place = size_t((l_place + number % (m - 1) + 1) % m);
+}
+
+GridPoint anchor(const GridPoint& s, const GridPoint* l, const GridPoint* r) {
+    if (!l || !r) return s;
+    GridPoint a;
+    for (int i = 0; i < 3; ++i) a[i] = uint16_t((uint32_t((*l)[i]) + (*r)[i] + 1) / 2);
+    return a;
+}
+
+GridOffset delta_offset(const Vocabulary& vocab, uint32_t index) {
+    const int32_t side = int32_t(2 * vocab.delta_radius + 1), r = int32_t(vocab.delta_radius), i = int32_t(index);
+    return {i / (side * side) - r, (i / side) % side - r, i % side - r};
+}
+
+int64_t delta_index(const Vocabulary& vocab, const GridOffset& d) {
+    const int32_t side = int32_t(2 * vocab.delta_radius + 1), r = int32_t(vocab.delta_radius);
+    for (int32_t c : d)
+        if (c < -r || c > r) return -1;
+    return ((d[0] + r) * side + (d[1] + r)) * side + (d[2] + r);
+}
+
+size_t split_end(const std::vector<Token>& tokens, size_t i, const Vocabulary& vocab) {
+    const size_t n = tokens.size();
+    auto number = [&] {  // high* low
+        while (i < n && vocab.is_high(tokens[i])) ++i;
+        if (i >= n || !vocab.is_low(tokens[i])) return false;
+        ++i;
+        return true;
+    };
+    if (!number() || !number() || i >= n) return 0;
+    if (vocab.is_delta(tokens[i])) return i + 1;
+    for (int k = 0; k < 3; ++k, ++i)
+        if (i >= n || !vocab.is_coord(tokens[i])) return 0;
+    return i;
+}
+
+}  // namespace pmtok::compact

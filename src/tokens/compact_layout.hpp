@@ -1,0 +1,44 @@
+// The pieces of the compact scheme's layout that the serializer and the decoder must agree on
+// (docs/format.md, "The compact scheme"): numbers as digit tokens, the (l, r) pair as one number,
+// offsets from an anchor as one token, and the canonical order of a vertex's ring.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "pmtok/tokens.hpp"
+#include "progressive/replay.hpp"
+
+namespace pmtok::compact {
+
+using GridOffset = std::array<int32_t, 3>;
+
+// Appends `value` in base vocab.digit_base: high digit tokens, then one low digit token.
+void append_number(std::vector<Token>& out, const Vocabulary& vocab, uint64_t value);
+
+// s's neighbours in rotation order from the canonical start: the first border neighbour of a
+// border vertex (ReplayMesh::ring's start), the lowest vertex number of an interior one.
+void canonical_ring(const ReplayMesh& mesh, uint32_t s, std::vector<uint32_t>& ring, bool& boundary);
+
+// The (l, r) pair as one number. The places of a ring of `ring_size` are 0 .. ring_size - 1, and
+// for a border vertex place ring_size stands for <nil> (the gap), so there are m = ring_size
+// (+ 1 at a border) places; l at place a and r at place b != a is a * (m - 1) + (b - a - 1 mod m),
+// and every number below m * (m - 1) is a valid pair.
+uint64_t pair_count(size_t ring_size, bool boundary);
+uint64_t pair_number(size_t ring_size, bool boundary, size_t l_place, size_t r_place);
+void pair_places(size_t ring_size, bool boundary, uint64_t number, size_t& l_place, size_t& r_place);
+
+// The cell t is written relative to: the midpoint of l and r (rounded up) when both exist, else s.
+GridPoint anchor(const GridPoint& s, const GridPoint* l, const GridPoint* r);
+// The offset t - anchor of delta token index i, and the index of an offset (-1 when a component is
+// beyond the radius).
+GridOffset delta_offset(const Vocabulary& vocab, uint32_t index);
+int64_t delta_index(const Vocabulary& vocab, const GridOffset& d);
+
+// Where the vsplit starting at tokens[i] ends, from the token layout alone (decode() checks it
+// against the mesh); 0 when the tokens there are not a whole vsplit.
+size_t split_end(const std::vector<Token>& tokens, size_t i, const Vocabulary& vocab);
+
+}  // namespace pmtok::compact

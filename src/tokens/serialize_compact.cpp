@@ -1,0 +1,93 @@
+// The compact scheme's encoder: replays the splits on the mesh the decoder will hold, so every
+// reference (vertex number, ring index, offset) is what the decoder resolves it to.
+#include <algorithm>
+
+#include "pmtok/error.hpp"
+#include "pmtok/tokens.hpp"
+#include "tokens/base_tokens.hpp"
+#include "tokens/compact_layout.hpp"
+#include "util/huge_pages.hpp"
+
+namespace pmtok {
+
+namespace {
+
+// M0 numbered as the decoder numbers it: vertices by first appearance in the written faces.
+QuantizedMesh numbered_as_read(const QuantizedMesh& canonical) {
+    std::vector<uint32_t> number(canonical.positions.size(), kNoIndex);
+    QuantizedMesh m;
+    m.bins = canonical.bins;
+    m.faces.reserve(canonical.faces.size());
+    for (const Triangle& f : canonical.faces) {
+        Triangle g;
+        for (int i = 0; i < 3; ++i) {
+            if (number[f[i]] == kNoIndex) {
+                number[f[i]] = uint32_t(m.positions.size());
+                m.positions.push_back(canonical.positions[f[i]]);
+            }
+            g[i] = number[f[i]];
+        }
+        m.faces.push_back(g);
+    }
+    return m;
+}
+
+[[noreturn]] void bad_split(size_t i, SplitError e) {
+    throw Error(ErrorKind::invalid_argument, "split " + std::to_string(i) + " does not apply: " + to_string(e));
+}
+
+}  // namespace
+
+std::vector<Token> serialize_compact(const ProgressiveMesh& pm, const Vocabulary& vocab, size_t max_tokens,
+                                     SequenceStats* stats) {
+    SequenceStats st;
+    st.scheme = Scheme::compact;
+    st.base_faces = pm.base.faces.size();
+    st.faces = st.base_faces;
+    for (const VSplit& v : pm.splits) st.faces += v.faces_added();
+
+    const QuantizedMesh canonical = canonical_base(pm.base);
+    std::vector<Token> out;
+    reserve_huge(out, 3 + 9 * st.base_faces + 5 * pm.splits.size());
+    append_base(out, vocab, canonical);
+    if (max_tokens && out.size() + 1 > max_tokens)
+        throw Error(ErrorKind::too_long, "the base mesh needs " + std::to_string(out.size() + 1) +
+                                             " tokens, more than max_tokens = " + std::to_string(max_tokens));
+    ReplayMesh mesh(numbered_as_read(canonical));
+    mesh.reserve(mesh.positions().size() + pm.splits.size(), mesh.faces().size() + 2 * pm.splits.size());
+    std::vector<uint32_t> ring;
+    std::vector<Token> split;
+    for (size_t i = 0; i < pm.splits.size(); ++i) {
+        const VSplit& v = pm.splits[i];
+        const SplitError e = mesh.check(v);
+        if (e != SplitError::none) bad_split(i, e);
+        const uint32_t s = mesh.find(v.s), l = v.has_l ? mesh.find(v.l) : kNoIndex,
+                       r = v.has_r ? mesh.find(v.r) : kNoIndex;
+        bool boundary = false;
+        compact::canonical_ring(mesh, s, ring, boundary);
+        auto place = [&](uint32_t x) {  // <nil> is the place after the ring
+            return x == kNoIndex ? ring.size() : size_t(std::find(ring.begin(), ring.end(), x) - ring.begin());
+        };
+        split.clear();
+        compact::append_number(split, vocab, s);
+        compact::append_number(split, vocab, compact::pair_number(ring.size(), boundary, place(l), place(r)));
+        const GridPoint a = compact::anchor(v.s, v.has_l ? &v.l : nullptr, v.has_r ? &v.r : nullptr);
+        const compact::GridOffset d{int32_t(v.t[0]) - a[0], int32_t(v.t[1]) - a[1], int32_t(v.t[2]) - a[2]};
+        const int64_t delta = compact::delta_index(vocab, d);
+        if (delta >= 0) split.push_back(Token(vocab.delta_offset + delta));
+        else append_point(split, vocab, v.t);
+        if (max_tokens && out.size() + split.size() + 1 > max_tokens) break;
+        out.insert(out.end(), split.begin(), split.end());
+        mesh.apply(s, l, r, v.t);
+        ++st.vsplits;
+        st.boundary_vsplits += v.is_boundary();
+        st.escapes += delta < 0;
+    }
+    out.push_back(vocab.eos);
+    st.dropped_vsplits = pm.splits.size() - st.vsplits;
+    st.tokens = out.size();
+    if (stats) *stats = st;
+    return out;
+}
+
+}  // namespace pmtok
