@@ -235,11 +235,12 @@ void feed(benchmark::State& state, Case* c) {
     state.counters["ns_per_token"] = Counter(double(c->token_count()) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
 }
 
-// Guided decoding: allowed(mask) before every token, then feed it.
-void mask(benchmark::State& state, Case* c) {
+// Guided decoding: allowed(mask) before every token, then feed it. mask_compact runs the compact
+// scheme's sequences of the same meshes (fewer tokens, each costing more).
+void mask(benchmark::State& state, Case* c, pmtok::Scheme scheme = pmtok::Scheme::vertexregen) {
     use(*c);
-    const auto& sequences = c->tokens();
-    const pmtok::Vocabulary vocab = c->vocabulary();
+    const auto& sequences = c->tokens(scheme);
+    const pmtok::Vocabulary vocab = c->vocabulary(scheme);
     std::vector<uint64_t> bits((vocab.size() + 63) / 64);
     size_t rejected = 0;
     for (auto _ : state)
@@ -255,8 +256,10 @@ void mask(benchmark::State& state, Case* c) {
     if (rejected) state.SkipWithError("the mask or the decoder refused a token of a real sequence");
     const double n = double(state.iterations());
     state.counters["bins"] = Counter(double(c->bins()));
-    state.counters["tokens"] = Counter(double(c->token_count()));
-    state.counters["ns_per_token"] = Counter(double(c->token_count()) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
+    state.counters["tokens"] = Counter(double(c->token_count(scheme)));
+    state.counters["vsplits"] = Counter(double(c->vsplits()));
+    state.counters["ns_per_token"] = Counter(double(c->token_count(scheme)) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
+    state.counters["ns_per_vsplit"] = Counter(double(c->vsplits()) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
 }
 
 // Where the mask's time goes: allowed() timed per call (steady_clock) and summed by what the next
@@ -341,6 +344,7 @@ void register_all(const std::vector<std::shared_ptr<Case>>& cases, const Options
         add("decode", 2, [c](benchmark::State& s) { decode(s, c); });
         add("feed", 1, [c](benchmark::State& s) { feed(s, c); });
         add("mask", 1, [c](benchmark::State& s) { mask(s, c); });
+        add("mask_compact", 1, [c](benchmark::State& s) { mask(s, c, pmtok::Scheme::compact); });
         if (c->size_class() == "1k" || c->size_class() == "data")
             add("mask_breakdown", 1, [c](benchmark::State& s) { mask_breakdown(s, c); });
     }

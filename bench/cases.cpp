@@ -55,17 +55,20 @@ const CaseSummary& Case::summary() {
     return summary_;
 }
 
-const std::vector<std::vector<pmtok::Token>>& Case::tokens() {
-    if (encoded_) return tokens_;
+const std::vector<std::vector<pmtok::Token>>& Case::tokens(pmtok::Scheme scheme) {
+    const int k = scheme == pmtok::Scheme::compact;
+    if (encoded_) return tokens_[k];
     encoded_ = true;
-    const pmtok::Vocabulary vocab = vocabulary();
     for (const pmtok::QuantizedMesh& m : meshes()) {
-        pmtok::SequenceStats stats;
-        tokens_.push_back(pmtok::serialize(pmtok::simplify(m, pmtok::Engine::fast), vocab, 0, &stats));
-        vsplits_ += stats.vsplits;
-        token_count_ += stats.tokens;
+        const pmtok::ProgressiveMesh pm = pmtok::simplify(m, pmtok::Engine::fast);
+        for (pmtok::Scheme s : {pmtok::Scheme::vertexregen, pmtok::Scheme::compact}) {
+            pmtok::SequenceStats stats;
+            tokens_[s == pmtok::Scheme::compact].push_back(pmtok::serialize(pm, vocabulary(s), 0, &stats));
+            token_count_[s == pmtok::Scheme::compact] += stats.tokens;
+            if (s == pmtok::Scheme::vertexregen) vsplits_ += stats.vsplits;
+        }
     }
-    return tokens_;
+    return tokens_[k];
 }
 
 size_t Case::vsplits() {
@@ -73,17 +76,17 @@ size_t Case::vsplits() {
     return vsplits_;
 }
 
-size_t Case::token_count() {
+size_t Case::token_count(pmtok::Scheme scheme) {
     tokens();
-    return token_count_;
+    return token_count_[scheme == pmtok::Scheme::compact];
 }
 
 void Case::release() {
     meshes_ = {};
-    tokens_ = {};
+    tokens_[0] = tokens_[1] = {};
     // The summary stays valid; a later call to meshes() reloads.
     loaded_ = encoded_ = false;
-    vsplits_ = token_count_ = 0;
+    vsplits_ = token_count_[0] = token_count_[1] = 0;
 }
 
 namespace {

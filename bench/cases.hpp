@@ -38,7 +38,9 @@ public:
     const std::string& name() const { return name_; }
     const std::string& size_class() const { return size_class_; }
     uint32_t bins() const { return bins_; }
-    pmtok::Vocabulary vocabulary() const { return pmtok::Vocabulary::reference(bins_); }
+    pmtok::Vocabulary vocabulary(pmtok::Scheme scheme = pmtok::Scheme::vertexregen) const {
+        return pmtok::Vocabulary::for_scheme(scheme, bins_);
+    }
     bool is_aggregate() const { return size_class_ == "corpus"; }
 
     // The accepted meshes (prepared on first call).
@@ -46,10 +48,10 @@ public:
     const CaseSummary& summary();
     size_t faces() { return summary().faces; }
 
-    // Fast-engine token sequences of meshes(), one per mesh (encoded on first call).
-    const std::vector<std::vector<pmtok::Token>>& tokens();
+    // Fast-engine token sequences of meshes(), one per mesh (encoded on first call), in a scheme.
+    const std::vector<std::vector<pmtok::Token>>& tokens(pmtok::Scheme scheme = pmtok::Scheme::vertexregen);
     size_t vsplits();      // over all sequences
-    size_t token_count();  // over all sequences
+    size_t token_count(pmtok::Scheme scheme = pmtok::Scheme::vertexregen);  // over all sequences
 
     void release();  // drops the cached meshes and sequences
 
@@ -61,8 +63,8 @@ private:
     CaseSummary summary_;
     std::vector<pmtok::QuantizedMesh> meshes_;
     bool encoded_ = false;
-    std::vector<std::vector<pmtok::Token>> tokens_;
-    size_t vsplits_ = 0, token_count_ = 0;
+    std::vector<std::vector<pmtok::Token>> tokens_[2];  // by scheme
+    size_t vsplits_ = 0, token_count_[2] = {0, 0};
 };
 
 struct CaseOptions {

@@ -166,11 +166,12 @@ TEST(CompactMask, ExactOnPrefixesOfRealSequences) {
 
 // From a real M0, sample uniformly among the allowed tokens: the mask equals accepts() (and feed())
 // for every id, the walk never stalls, and every level is a valid oriented manifold. Tiny grids
-// make offsets leave the grid and planes fill up.
+// make offsets leave the grid and planes fill up; 512 bins take the mask's path for grids too large
+// for a bit per cell.
 TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
     std::mt19937 rng(4242);
     const Mesh meshes[] = {gen::icosphere(1), gen::grid(5), gen::torus(8, 5), gen::open_fan(6)};
-    for (uint32_t bins : {128u, 8u, 4u}) {
+    for (uint32_t bins : {128u, 8u, 4u, 512u}) {
         const Vocabulary v = Vocabulary::compact(bins);
         for (const Mesh& m : meshes) {
             const Prepared p = prepare(m, {bins});

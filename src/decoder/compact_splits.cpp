@@ -15,7 +15,14 @@ constexpr uint32_t kNil = ReplayMesh::kNil;
 
 class CompactSplits final : public SplitPhase {
 public:
-    using SplitPhase::SplitPhase;
+    CompactSplits(const Vocabulary& vocab, const QuantizedMesh& base, GridOccupancy occupancy)
+        : SplitPhase(vocab, base, std::move(occupancy)) {
+        if (vocab.bins <= kDenseBins) {
+            row_words_ = (vocab.bins + 63) / 64;
+            dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_, 0);
+            for (const GridPoint& p : mesh_.positions()) occupy(p);
+        }
+    }
 
     DecodeError check(Token t) const override {
         if (field_ == Field::t) return check_t(t);
@@ -85,6 +92,29 @@ public:
 
 private:
     enum class Field { s, lr, t };
+
+    // ---- occupancy as bits -------------------------------------------------------------------
+    // Up to 256 bins the offsets' mask reads a bit per cell: each (x, y) column is a row of words
+    // (at most 2 MiB a decoder); above, it looks the columns up in the occupancy index.
+    static constexpr uint32_t kDenseBins = 256;
+    const uint64_t* row(int32_t x, int32_t y) const { return dense_.data() + (size_t(x) * vocab_.bins + size_t(y)) * row_words_; }
+    void occupy(const GridPoint& p) {
+        if (dense_.empty()) return;
+        uint64_t* r = dense_.data() + (size_t(p[0]) * vocab_.bins + p[1]) * row_words_;
+        r[p[2] >> 6] |= uint64_t(1) << (p[2] & 63);
+    }
+    // Bits z0 .. z0 + n - 1 of a row (n at most 2 * 15 + 1).
+    static uint64_t row_bits(const uint64_t* r, int32_t z0, int32_t n) {
+        const int32_t w = z0 >> 6, off = z0 & 63;
+        uint64_t v = r[w] >> off;
+        if (off + n > 64) v |= r[w + 1] << (64 - off);
+        return v & ((uint64_t(1) << n) - 1);
+    }
+    static void or_bits(uint64_t* mask, size_t at, uint64_t bits) {
+        const size_t w = at >> 6, off = at & 63;
+        mask[w] |= bits << off;
+        if (off && (bits >> (64 - off))) mask[w + 1] |= bits >> (64 - off);
+    }
 
     // ---- numbers -----------------------------------------------------------------------------
     // Whether digit token t extends the number read so far towards some value below n. A high digit
@@ -170,6 +200,7 @@ private:
             p = {pending_[0], pending_[1], vocab_.value(t)};
         }
         SplitPhase::apply(s_, l_, r_, p);
+        occupy(p);
         field_ = Field::s;
         tk_ = 0;
         s_ = l_ = r_ = kNil;
@@ -183,21 +214,34 @@ private:
     void fill_t(uint64_t* mask) const {
         const GridPoint& s = sp();
         if (tk_ == 0) {
+            const int32_t z0 = lo(2), n = span(2);
             for (int32_t x = lo(0); x <= hi(0); ++x)
                 for (int32_t y = lo(1); y <= hi(1); ++y) {
                     const int32_t dx = x - s[0], dy = y - s[1];
-                    // The row's tokens are consecutive.
-                    allow_range(mask, delta_token(dx, dy, lo(2) - s[2]), size_t(delta_token(dx, dy, hi(2) - s[2])) + 1);
+                    const Token first = delta_token(dx, dy, z0 - s[2]);  // the row's tokens are consecutive
+                    if (!dense_.empty()) {
+                        or_bits(mask, first, ~row_bits(row(x, y), z0, n) & ((uint64_t(1) << n) - 1));
+                        continue;
+                    }
+                    allow_range(mask, first, size_t(first) + size_t(n));
                     for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
                         if (near(2, z)) forbid(mask, delta_token(dx, dy, int32_t(z) - s[2]));
                 }
-            for (uint32_t x = 0; x < vocab_.bins; ++x)
-                if (escape_x_ok(uint16_t(x))) allow(mask, vocab_.coord(uint16_t(x)));
+            // Escapes: a plane out of the offsets' reach has a free cell unless it is full.
+            allow_coords(mask, vocab_);
+            for (uint16_t x : occupancy_.full_xs()) forbid(mask, vocab_.coord(x));
+            for (int32_t x = lo(0); x <= hi(0); ++x)
+                if (!escape_x_ok(uint16_t(x))) forbid(mask, vocab_.coord(uint16_t(x)));
             return;
         }
-        if (tk_ == 1) {
-            for (uint32_t y = 0; y < vocab_.bins; ++y)
-                if (escape_y_ok(pending_[0], uint16_t(y))) allow(mask, vocab_.coord(uint16_t(y)));
+        if (tk_ == 1) {  // likewise a column out of reach unless it is full
+            const uint16_t x = pending_[0];
+            allow_coords(mask, vocab_);
+            for (uint16_t y : occupancy_.ys(x))
+                if (occupancy_.in_column(x, y) >= vocab_.bins) forbid(mask, vocab_.coord(y));
+            if (near(0, x))
+                for (int32_t y = lo(1); y <= hi(1); ++y)
+                    if (!escape_y_ok(x, uint16_t(y))) forbid(mask, vocab_.coord(uint16_t(y)));
             return;
         }
         allow_coords(mask, vocab_);
@@ -214,6 +258,8 @@ private:
     uint64_t pairs_ = 0;          // how many (l, r) numbers s's ring has
     uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
     GridPoint anchor_{};
+    std::vector<uint64_t> dense_;  // a bit per cell, up to kDenseBins
+    uint32_t row_words_ = 0;
     uint16_t pending_[2] = {};  // t's escape coordinates so far
     int tk_ = 0;                // how many
 };
