@@ -146,6 +146,10 @@ QuantizedMesh to_quantized_mesh(const py::handle& grid_vertices, const py::handl
     return q;
 }
 
+Vocabulary vocabulary_for(uint32_t bins, const std::string& scheme) {
+    return Vocabulary::for_scheme(scheme_from_string(scheme), bins);
+}
+
 void set_repair(bool& on, RepairMethod& method, const py::object& repair) {
     if (repair.is_none() || py::isinstance<py::bool_>(repair)) {
         on = !repair.is_none() && repair.cast<bool>();

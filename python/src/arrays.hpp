@@ -39,6 +39,9 @@ QuantizedMesh to_quantized_mesh(const py::handle& grid_vertices, const py::handl
 // ValueError otherwise.
 void set_repair(bool& on, RepairMethod& method, const py::object& repair);
 
+// The vocabulary of `scheme` ("vertexregen" or "compact") for `bins`; InvalidArgumentError otherwise.
+Vocabulary vocabulary_for(uint32_t bins, const std::string& scheme);
+
 // A report's fields as a dict (counts as int, ratios as float).
 py::dict to_dict(const std::vector<Field>& fields);
 

@@ -53,10 +53,11 @@ DatasetSummary summary_from_dict(const py::dict& d) {
 
 DatasetOptions dataset_options(uint32_t bins, const std::string& engine, size_t max_faces, size_t max_tokens,
                                size_t shard_size, uint32_t variants, uint64_t seed, const py::object& repair,
-                               double repair_max, bool verify, unsigned jobs) {
+                               double repair_max, bool verify, unsigned jobs, const std::string& scheme) {
     DatasetOptions o;
     o.bins = bins;
     o.engine = engine_from_string(engine);
+    o.scheme = scheme_from_string(scheme);
     o.max_faces = max_faces;
     o.max_tokens = max_tokens;
     o.shard_size = shard_size;
@@ -92,11 +93,15 @@ threads one shard uses.)doc")
         .def(py::init(&dataset_options), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
              py::arg("max_faces") = 0, py::arg("max_tokens") = 0, py::arg("shard_size") = 1000, py::arg("variants") = 1,
              py::arg("seed") = 0, py::arg("repair") = false, py::arg("repair_max") = 0.05, py::arg("verify") = false,
-             py::arg("jobs") = 1)
+             py::arg("jobs") = 1, py::arg("scheme") = "vertexregen")
         .def_readwrite("bins", &DatasetOptions::bins)
         .def_property(
             "engine", [](const DatasetOptions& o) { return std::string(to_string(o.engine)); },
             [](DatasetOptions& o, const std::string& name) { o.engine = engine_from_string(name); })
+        .def_property(
+            "scheme", [](const DatasetOptions& o) { return std::string(to_string(o.scheme)); },
+            [](DatasetOptions& o, const std::string& name) { o.scheme = scheme_from_string(name); },
+            "The token layout: 'vertexregen' (default) or 'compact'.")
         .def_readwrite("max_faces", &DatasetOptions::max_faces)
         .def_readwrite("max_tokens", &DatasetOptions::max_tokens)
         .def_readwrite("shard_size", &DatasetOptions::shard_size)
@@ -116,14 +121,14 @@ threads one shard uses.)doc")
                 return py::make_tuple(o.bins, std::string(to_string(o.engine)), o.max_faces, o.max_tokens, o.shard_size,
                                       o.variants, o.seed,
                                       o.repair ? py::object(py::str(to_string(o.repair_method))) : py::object(py::bool_(false)),
-                                      o.repair_max, o.verify, o.jobs);
+                                      o.repair_max, o.verify, o.jobs, std::string(to_string(o.scheme)));
             },
             [](const py::tuple& t) {
-                if (t.size() != 11) throw py::value_error("DatasetOptions: unexpected pickled state");
+                if (t.size() != 12) throw py::value_error("DatasetOptions: unexpected pickled state");
                 return dataset_options(t[0].cast<uint32_t>(), t[1].cast<std::string>(), t[2].cast<size_t>(),
                                        t[3].cast<size_t>(), t[4].cast<size_t>(), t[5].cast<uint32_t>(),
                                        t[6].cast<uint64_t>(), t[7], t[8].cast<double>(), t[9].cast<bool>(),
-                                       t[10].cast<unsigned>());
+                                       t[10].cast<unsigned>(), t[11].cast<std::string>());
             }));
 
     m.def(
@@ -131,9 +136,9 @@ threads one shard uses.)doc")
         [](const std::vector<std::string>& inputs, const std::string& out, uint32_t bins, const std::string& engine,
            size_t max_faces, size_t max_tokens, size_t shard_size, uint32_t variants, uint64_t seed,
            const py::object& repair, double repair_max, bool verify, unsigned jobs,
-           const std::function<void(size_t, size_t)>& progress) {
+           const std::function<void(size_t, size_t)>& progress, const std::string& scheme) {
             const DatasetOptions o = dataset_options(bins, engine, max_faces, max_tokens, shard_size, variants, seed,
-                                                     repair, repair_max, verify, jobs);
+                                                     repair, repair_max, verify, jobs, scheme);
             std::function<void(const DatasetProgress&)> report;
             if (progress)
                 report = [&](const DatasetProgress& p) {
@@ -150,7 +155,7 @@ threads one shard uses.)doc")
         py::arg("inputs"), py::arg("out"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
         py::arg("max_faces") = 0, py::arg("max_tokens") = 0, py::arg("shard_size") = 1000, py::arg("variants") = 1,
         py::arg("seed") = 0, py::arg("repair") = false, py::arg("repair_max") = 0.05, py::arg("verify") = false,
-        py::arg("jobs") = 1, py::arg("progress") = nullptr, R"doc(
+        py::arg("jobs") = 1, py::arg("progress") = nullptr, py::arg("scheme") = "vertexregen", R"doc(
 What `pmtok dataset` does (docs/dataset.md): tokenizes every (input, variant) into NumPy shards with a
 manifest in ``out``; the same bytes whatever ``jobs`` is, and a rerun resumes. ``inputs`` are mesh
 paths (see expand_inputs). ``progress(done, total)`` is called as units finish. Returns the summary.
@@ -241,6 +246,7 @@ counts by status, shards and tokens, then a line per reason.)doc");
             }
             py::dict info;
             info["bins"] = f.vocab.bins;
+            info["scheme"] = to_string(f.vocab.scheme);
             info["source"] = f.source;
             info["encoder"] = f.encoder;
             if (f.has_stats) info["stats"] = to_dict(fields(f.stats));
@@ -248,15 +254,16 @@ counts by status, shards and tokens, then a line per reason.)doc");
         },
         py::arg("path"), py::arg("bins") = 128, R"doc(
 Reads a token file (json, txt or npy, detected by content) as (tokens uint16, info). JSON files carry
-their vocabulary; txt and npy files are read with ``bins``. Raises ReadError or ParseError.)doc");
+their vocabulary (``info["scheme"]`` is its scheme); txt and npy files are read with ``bins`` and
+the scheme their first token names (each scheme has its own <bos>). Raises ReadError or ParseError,
+also for a JSON file of a scheme this pmtok does not know.)doc");
 
     m.def(
         "write_token_file",
         [](const std::string& path, const py::handle& tokens, uint32_t bins, const std::string& format,
-           const std::string& source, const std::string& engine) {
+           const std::string& source, const std::string& engine, const std::string& scheme) {
             TokenFile f;
-            f.vocab = Vocabulary::reference(bins);
-            f.vocab.validate();
+            f.vocab = vocabulary_for(bins, scheme);
             f.tokens = to_tokens(tokens);
             f.source = source;
             f.encoder = encoder_description(engine_from_string(engine));
@@ -265,22 +272,23 @@ their vocabulary; txt and npy files are read with ``bins``. Raises ReadError or 
             write_token_file(path, f, fmt);
         },
         py::arg("path"), py::arg("tokens"), py::kw_only(), py::arg("bins") = 128, py::arg("format") = "",
-        py::arg("source") = "", py::arg("engine") = "fast", R"doc(
+        py::arg("source") = "", py::arg("engine") = "fast", py::arg("scheme") = "vertexregen", R"doc(
 Writes tokens as `pmtok encode` does (json, txt or npy; by default from the extension), under a
 temporary name renamed when complete.)doc");
 
     m.def(
         "truncate_tokens",
-        [](const py::handle& tokens, size_t max_tokens, uint32_t bins) {
+        [](const py::handle& tokens, size_t max_tokens, uint32_t bins, const std::string& scheme) {
             const std::vector<Token> t = to_tokens(tokens);
+            const Vocabulary vocab = vocabulary_for(bins, scheme);
             std::vector<Token> out;
             {
                 py::gil_scoped_release release;
-                out = truncate_tokens(t, Vocabulary::reference(bins), max_tokens);
+                out = truncate_tokens(t, vocab, max_tokens);
             }
             return from_tokens(out);
         },
-        py::arg("tokens"), py::arg("max_tokens"), py::arg("bins") = 128, R"doc(
+        py::arg("tokens"), py::arg("max_tokens"), py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen", R"doc(
 The longest prefix of a whole sequence that ends at a vsplit boundary and, with <eos> appended,
 has at most max_tokens tokens: again a valid sequence, a coarser level. Raises MeshRejected
 ("too_long") when M0 alone does not fit.)doc");

@@ -56,10 +56,10 @@ py::array_t<bool> mask_out(const py::object& mask, size_t rows, size_t vocab) {
 void bind_decode(py::module_& m) {
     m.def(
         "vocabulary",
-        [](uint32_t bins) {
-            const Vocabulary v = Vocabulary::reference(bins);
-            v.validate();
+        [](uint32_t bins, const std::string& scheme) {
+            const Vocabulary v = vocabulary_for(bins, scheme);
             py::dict d;
+            d["scheme"] = to_string(v.scheme);
             d["bins"] = v.bins;
             d["pad"] = v.pad;
             d["bos"] = v.bos;
@@ -67,19 +67,25 @@ void bind_decode(py::module_& m) {
             d["sep"] = v.sep;
             d["nil"] = v.nil;
             d["coord_offset"] = v.coord_offset;
+            if (v.scheme == Scheme::compact) {
+                d["digit_base"] = v.digit_base, d["low_offset"] = v.low_offset, d["high_offset"] = v.high_offset;
+                d["delta_radius"] = v.delta_radius, d["delta_offset"] = v.delta_offset;
+            }
             d["size"] = v.size();
             return d;
         },
-        py::arg("bins") = 128,
-        "The token ids of the reference vocabulary: <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, grid value q is q + 5.");
+        py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen",
+        "The token ids of a scheme's vocabulary. vertexregen: <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, grid value "
+        "q is q + 5. compact: <bos> 5, coordinates from 6, then low digits, high digits and offsets (docs/format.md).");
 
     m.def(
         "decode",
-        [](const py::handle& tokens, uint32_t bins, const py::object& splits, const py::object& max_faces) {
+        [](const py::handle& tokens, uint32_t bins, const py::object& splits, const py::object& max_faces,
+           const std::string& scheme) {
             if (!splits.is_none() && !max_faces.is_none())
                 throw py::value_error("decode: give splits or max_faces, not both");
             const std::vector<Token> t = to_tokens(tokens);
-            const Vocabulary vocab = Vocabulary::reference(bins);
+            const Vocabulary vocab = vocabulary_for(bins, scheme);
             QuantizedMesh q;
             {
                 py::gil_scoped_release release;
@@ -90,12 +96,12 @@ void bind_decode(py::module_& m) {
             return mesh_tuple(q);
         },
         py::arg("tokens"), py::kw_only(), py::arg("bins") = 128, py::arg("splits") = py::none(),
-        py::arg("max_faces") = py::none(), R"doc(
+        py::arg("max_faces") = py::none(), py::arg("scheme") = "vertexregen", R"doc(
 Decodes tokens into ``(grid_vertices uint16 (N, 3), faces int64 (M, 3))``: the finest level, or the
 mesh after ``splits`` vsplits, or the finest level with at most ``max_faces`` faces. A whole decode
 checks the whole sequence; with splits or max_faces only the tokens up to that level are read.
-Raises InvalidSequenceError naming the token position and reason. Use dequantize() for coordinates
-in [-1, 1].)doc");
+Raises InvalidSequenceError naming the token position and reason. ``scheme`` ("vertexregen" or
+"compact") says how the tokens are laid out. Use dequantize() for coordinates in [-1, 1].)doc");
 
     m.def(
         "dequantize",
@@ -112,14 +118,15 @@ in [-1, 1].)doc");
 
     m.def(
         "verify",
-        [](const py::handle& tokens, const py::tuple& expected, uint32_t bins) {
+        [](const py::handle& tokens, const py::tuple& expected, uint32_t bins, const std::string& scheme) {
             if (expected.size() != 2) throw py::value_error("expected: a (grid_vertices, faces) pair");
             const std::vector<Token> t = to_tokens(tokens);
             const QuantizedMesh q = to_quantized_mesh(expected[0], expected[1], bins);
+            const Vocabulary vocab = vocabulary_for(bins, scheme);
             VerifyResult v;
             {
                 py::gil_scoped_release release;
-                v = verify_roundtrip(t, Vocabulary::reference(bins), q);
+                v = verify_roundtrip(t, vocab, q);
             }
             py::dict d;
             d["exact"] = v.exact;
@@ -127,7 +134,7 @@ in [-1, 1].)doc");
             d["problem"] = v.problem;
             return d;
         },
-        py::arg("tokens"), py::arg("expected"), py::arg("bins") = 128, R"doc(
+        py::arg("tokens"), py::arg("expected"), py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen", R"doc(
 Decodes ``tokens`` through the decoder, proves every level an oriented manifold with unique
 positions, and compares the finest level with ``expected`` = (grid_vertices, faces) as sets of
 oriented faces. Returns {"exact": bool, "levels_checked": int, "problem": str}.)doc");
@@ -138,12 +145,13 @@ The token-by-token decoder with the exact valid-next-token mask, for guided samp
 ``feed(t)`` accepts or refuses one token (a refused token changes nothing); ``allowed()`` is a bool
 array, one entry per vocabulary id, True exactly where feed would accept. Every accepted prefix can
 be completed. With ``max_tokens``, tokens after which the sequence could not end with <eos> within
-that many tokens are refused, and M0 must stay a manifold after every face (docs/format.md).)doc")
-        .def(py::init([](uint32_t bins, const py::object& max_tokens, bool canonical_base) {
-                 return Decoder(Vocabulary::reference(bins), decoder_options(max_tokens, canonical_base));
+that many tokens are refused, and M0 must stay a manifold after every face (docs/format.md).
+``scheme`` ("vertexregen", the default, or "compact") is the token layout it reads.)doc")
+        .def(py::init([](uint32_t bins, const py::object& max_tokens, bool canonical_base, const std::string& scheme) {
+                 return Decoder(vocabulary_for(bins, scheme), decoder_options(max_tokens, canonical_base));
              }),
              py::arg("bins") = 128, py::kw_only(), py::arg("max_tokens") = py::none(),
-             py::arg("canonical_base") = false)
+             py::arg("canonical_base") = false, py::arg("scheme") = "vertexregen")
         .def(
             "feed",
             [](Decoder& d, int64_t token) {
@@ -171,6 +179,8 @@ that many tokens are refused, and M0 must stay a manifold after every face (docs
         .def_property_readonly("done", [](const Decoder& d) { return d.phase() == Decoder::Phase::done; })
         .def_property_readonly("vocab_size", [](const Decoder& d) { return d.vocabulary().size(); })
         .def_property_readonly("bins", [](const Decoder& d) { return d.vocabulary().bins; })
+        .def_property_readonly("scheme", [](const Decoder& d) { return std::string(to_string(d.vocabulary().scheme)); },
+                               "'vertexregen' or 'compact': how the tokens are read.")
         .def(
             "mesh", [](const Decoder& d) { return mesh_tuple(d.mesh()); },
             "The current mesh (grid_vertices, faces): M0's completed faces, or the mesh after the last vsplit.")
@@ -183,13 +193,15 @@ bool mask of the next valid tokens in place, with the GIL released. Rows that fi
 refuse their token are reported in the returned status array, never raised: 0 accepted,
 1 finished, 2 refused (the row is unchanged), 3 done already (token ignored). A done row's mask
 allows only <pad>.)doc")
-        .def(py::init([](size_t batch_size, uint32_t bins, const py::object& max_tokens) {
-                 return BatchDecoder(batch_size, Vocabulary::reference(bins), decoder_options(max_tokens, false));
+        .def(py::init([](size_t batch_size, uint32_t bins, const py::object& max_tokens, const std::string& scheme) {
+                 return BatchDecoder(batch_size, vocabulary_for(bins, scheme), decoder_options(max_tokens, false));
              }),
-             py::arg("batch_size"), py::arg("bins") = 128, py::kw_only(), py::arg("max_tokens") = py::none())
+             py::arg("batch_size"), py::arg("bins") = 128, py::kw_only(), py::arg("max_tokens") = py::none(),
+             py::arg("scheme") = "vertexregen")
         .def_property_readonly("batch_size", &BatchDecoder::size)
         .def_property_readonly("vocab_size", [](const BatchDecoder& b) { return b.vocabulary().size(); })
         .def_property_readonly("bins", [](const BatchDecoder& b) { return b.vocabulary().bins; })
+        .def_property_readonly("scheme", [](const BatchDecoder& b) { return std::string(to_string(b.vocabulary().scheme)); })
         .def(
             "allowed",
             [](const BatchDecoder& b, const py::object& mask) {

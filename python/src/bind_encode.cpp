@@ -22,7 +22,7 @@ struct PyEncodeResult {
     py::dict stats, report, read_report, times;
     std::shared_ptr<const ProgressiveMesh> progressive;
     uint32_t bins = 128;
-    std::string engine;
+    std::string engine, scheme;
 };
 
 Augmentation to_augmentation(const py::object& a) {
@@ -31,10 +31,12 @@ Augmentation to_augmentation(const py::object& a) {
 }
 
 EncodeOptions encode_options(uint32_t bins, const std::string& engine, const py::object& max_tokens,
-                             const py::object& repair, double repair_max, const py::object& augmentation) {
+                             const py::object& repair, double repair_max, const py::object& augmentation,
+                             const std::string& scheme) {
     EncodeOptions o;
     o.bins = bins;
     o.engine = engine_from_string(engine);
+    o.scheme = scheme_from_string(scheme);
     o.max_tokens = max_tokens.is_none() ? 0 : max_tokens.cast<size_t>();
     set_repair(o.repair, o.repair_method, repair);
     o.repair_max = repair_max;
@@ -65,6 +67,7 @@ PyEncodeResult finish(EncodeResult&& r, const EncodeOptions& o, const std::strin
     p.progressive = std::make_shared<const ProgressiveMesh>(std::move(r.progressive));
     p.bins = o.bins;
     p.engine = to_string(o.engine);
+    p.scheme = to_string(o.scheme);
     return p;
 }
 
@@ -194,6 +197,7 @@ coordinates in [-1, 1], or the grid coordinates themselves.)doc");
         .def_readonly("times", &PyEncodeResult::times, "Seconds per stage: read, prepare, simplify, serialize.")
         .def_readonly("bins", &PyEncodeResult::bins)
         .def_readonly("engine", &PyEncodeResult::engine)
+        .def_readonly("scheme", &PyEncodeResult::scheme, "The token layout of ``tokens``: 'vertexregen' or 'compact'.")
         .def_property_readonly(
             "progressive", [](const PyEncodeResult& r) { return ProgressiveMesh(*r.progressive); },
             "The progressive mesh (M0 and every vsplit), for levels or augmentation without simplifying again.")
@@ -212,7 +216,9 @@ faces dropped) and checked to be an oriented manifold, then collapsed by ``engin
 fits. ``repair`` makes a non-manifold mesh usable: True or "cut" cuts it apart at its non-manifold
 edges and vertices and moves each copy of a position to a free cell nearby (no face is lost, when it
 works); "remove" removes the fewest faces; either removes at most ``repair_max`` of the faces
-(docs/format.md 2.1; ``report`` says what was done). The GIL is released while encoding.
+(docs/format.md 2.1; ``report`` says what was done). ``scheme`` is the token layout: "vertexregen"
+(the default, the paper's) or "compact" (about a third as long; docs/format.md). The GIL is released
+while encoding.
 
 Returns an EncodeResult. Raises MeshRejected (with ``reason`` and ``detail``) for a mesh that cannot
 be used, ValueError/TypeError for arrays of the wrong shape or dtype, InvalidArgumentError for bad
@@ -221,8 +227,9 @@ options or face indices out of range.)doc";
     m.def(
         "encode",
         [](const py::handle& vertices, const py::handle& faces, uint32_t bins, const std::string& engine,
-           const py::object& max_tokens, const py::object& repair, double repair_max, const py::object& augmentation) {
-            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
+           const py::object& max_tokens, const py::object& repair, double repair_max, const py::object& augmentation,
+           const std::string& scheme) {
+            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation, scheme);
             Mesh mesh{to_positions(vertices), to_triangles(faces)};
             EncodeResult r;
             {
@@ -233,13 +240,13 @@ options or face indices out of range.)doc";
         },
         py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
         py::arg("max_tokens") = py::none(), py::arg("repair") = false, py::arg("repair_max") = 0.05,
-        py::arg("augmentation") = py::none(), encode_doc);
+        py::arg("augmentation") = py::none(), py::arg("scheme") = "vertexregen", encode_doc);
 
     m.def(
         "encode_file",
         [](const std::string& path, uint32_t bins, const std::string& engine, const py::object& max_tokens, const py::object& repair,
-           double repair_max, const py::object& augmentation) {
-            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
+           double repair_max, const py::object& augmentation, const std::string& scheme) {
+            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation, scheme);
             EncodeResult r;
             {
                 py::gil_scoped_release release;
@@ -249,16 +256,16 @@ options or face indices out of range.)doc";
         },
         py::arg("path"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
         py::arg("max_tokens") = py::none(), py::arg("repair") = false, py::arg("repair_max") = 0.05,
-        py::arg("augmentation") = py::none(),
+        py::arg("augmentation") = py::none(), py::arg("scheme") = "vertexregen",
         "Reads a mesh file (see read_mesh) and encodes it as encode() does; the same tokens as `pmtok encode`.");
 
     m.def(
         "encode_bytes",
         [](const py::bytes& data, const std::string& format, uint32_t bins, const std::string& engine,
            const py::object& max_tokens, const py::object& repair, double repair_max, const py::object& augmentation,
-           const std::string& name) {
+           const std::string& name, const std::string& scheme) {
             const MeshFormat f = format_argument(format);
-            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation);
+            const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation, scheme);
             const std::string bytes = bytes_of(data);
             EncodeResult r;
             {
@@ -269,7 +276,7 @@ options or face indices out of range.)doc";
         },
         py::arg("data"), py::arg("format"), py::kw_only(), py::arg("bins") = 128, py::arg("engine") = "fast",
         py::arg("max_tokens") = py::none(), py::arg("repair") = false, py::arg("repair_max") = 0.05,
-        py::arg("augmentation") = py::none(), py::arg("name") = "<memory>",
+        py::arg("augmentation") = py::none(), py::arg("name") = "<memory>", py::arg("scheme") = "vertexregen",
         "Reads a mesh from bytes (see read_mesh_bytes) and encodes it as encode() does.");
 
     py::class_<ProgressiveMesh>(m, "ProgressiveMesh", R"doc(
@@ -281,12 +288,13 @@ new valid sequence in O(n), without simplifying again (this is how the VertexReg
 during training; ``augmentation=`` of encode() instead transforms before simplifying).)doc")
         .def_static(
             "from_tokens",
-            [](const py::handle& tokens, uint32_t bins) {
+            [](const py::handle& tokens, uint32_t bins, const std::string& scheme) {
                 const std::vector<Token> t = to_tokens(tokens);
+                const Vocabulary vocab = vocabulary_for(bins, scheme);
                 py::gil_scoped_release release;
-                return decode(t, Vocabulary::reference(bins));
+                return decode(t, vocab);
             },
-            py::arg("tokens"), py::arg("bins") = 128,
+            py::arg("tokens"), py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen",
             "Decodes a whole sequence (ending with <eos>); raises InvalidSequenceError with the position and reason.")
         .def_property_readonly("bins", [](const ProgressiveMesh& pm) { return pm.base.bins; })
         .def_property_readonly("num_splits", [](const ProgressiveMesh& pm) { return pm.splits.size(); })
@@ -316,23 +324,25 @@ during training; ``augmentation=`` of encode() instead transforms before simplif
             "The vsplits as arrays: s, l, r, t (n, 3) uint16 and has_l, has_r (n,) bool (l or r is <nil> when false).")
         .def(
             "tokens",
-            [](const ProgressiveMesh& pm, const py::object& max_tokens) {
+            [](const ProgressiveMesh& pm, const py::object& max_tokens, const std::string& scheme) {
                 const size_t limit = max_tokens.is_none() ? 0 : max_tokens.cast<size_t>();
+                const Vocabulary vocab = vocabulary_for(pm.base.bins, scheme);
                 std::vector<Token> t;
                 {
                     py::gil_scoped_release release;
-                    t = serialize(pm, Vocabulary::reference(pm.base.bins), limit);
+                    t = serialize(pm, vocab, limit);
                 }
                 return from_tokens(t);
             },
-            py::arg("max_tokens") = py::none(),
+            py::arg("max_tokens") = py::none(), py::kw_only(), py::arg("scheme") = "vertexregen",
             "Serializes (M0 in canonical order); with max_tokens, M0 and the longest prefix of whole vsplits that fits.")
         .def(
             "stats",
-            [](const ProgressiveMesh& pm, const py::object& max_tokens) {
-                return to_dict(fields(sequence_stats(pm, max_tokens.is_none() ? 0 : max_tokens.cast<size_t>())));
+            [](const ProgressiveMesh& pm, const py::object& max_tokens, const std::string& scheme) {
+                return to_dict(fields(sequence_stats(pm, scheme_from_string(scheme),
+                                                     max_tokens.is_none() ? 0 : max_tokens.cast<size_t>())));
             },
-            py::arg("max_tokens") = py::none(), "The statistics tokens() would have, without building the sequence.")
+            py::arg("max_tokens") = py::none(), py::kw_only(), py::arg("scheme") = "vertexregen", "The statistics tokens() would have, without building the sequence.")
         .def(
             "level",
             [](const ProgressiveMesh& pm, const py::object& k) {

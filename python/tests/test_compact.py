@@ -1,0 +1,77 @@
+"""The compact token scheme from Python: chosen by ``scheme=``, recorded in token files, decoded
+exactly, with a mask equal to what feed accepts."""
+
+import numpy as np
+import pytest
+
+import pmtok
+from conftest import DATA, faces_over_positions, torus
+
+
+def test_compact_encodes_shorter_and_round_trips_exactly():
+    plain = pmtok.encode_file(str(DATA / "bunny.obj"))
+    compact = pmtok.encode_file(str(DATA / "bunny.obj"), scheme="compact")
+    assert plain.scheme == "vertexregen" and compact.scheme == "compact"
+    assert compact.tokens[0] == pmtok.vocabulary(scheme="compact")["bos"] == 5
+    assert len(compact.tokens) < 0.5 * len(plain.tokens)
+    assert compact.stats["escapes"] <= compact.stats["vsplits"] and "escapes" not in plain.stats
+    v, f = pmtok.decode(compact.tokens, scheme="compact")
+    assert faces_over_positions(v, f) == faces_over_positions(compact.grid_vertices, compact.faces)
+    assert pmtok.verify(compact.tokens, (compact.grid_vertices, compact.faces), scheme="compact")["exact"]
+    pm = pmtok.ProgressiveMesh.from_tokens(compact.tokens, scheme="compact")
+    assert pm == compact.progressive
+    assert np.array_equal(pm.tokens(scheme="compact"), compact.tokens)
+    assert pm.stats(scheme="compact")["tokens"] == len(compact.tokens)
+    # Every level decodes to the replayed level, and a truncated sequence is a coarser level.
+    for k in (0, pm.num_splits // 2):
+        level = pmtok.decode(compact.tokens, scheme="compact", splits=k)
+        assert faces_over_positions(*level) == faces_over_positions(*pm.level(k))
+    cut = pmtok.truncate_tokens(compact.tokens, 500, scheme="compact")
+    assert len(cut) <= 500 and cut[-1] == pmtok.EOS
+    assert np.array_equal(cut, pm.tokens(500, scheme="compact"))
+
+
+def test_a_compact_sequence_is_refused_by_the_vertexregen_decoder_and_vice_versa():
+    r = pmtok.encode(*torus(8, 5), scheme="compact")
+    with pytest.raises(pmtok.InvalidSequenceError, match="token 0 .*expected_bos"):
+        pmtok.decode(r.tokens)
+    with pytest.raises(pmtok.InvalidArgumentError, match="unknown token scheme"):
+        pmtok.Decoder(scheme="sparse")
+
+
+def test_the_compact_mask_is_exactly_what_feed_accepts():
+    r = pmtok.encode(*torus(8, 5), scheme="compact")
+    d = pmtok.Decoder(scheme="compact")
+    assert d.scheme == "compact" and d.vocab_size == pmtok.vocabulary(scheme="compact")["size"]
+    sep = int(np.flatnonzero(r.tokens == pmtok.SEP)[0])
+    for t in r.tokens[: sep + 1]:
+        assert d.feed(int(t))
+    rng = np.random.default_rng(3)
+    for step in range(150):
+        mask = d.allowed()
+        if step % 10 == 0:
+            assert np.array_equal(mask, np.array([d.accepts(t) for t in range(d.vocab_size)]))
+        choices = np.flatnonzero(mask)
+        assert choices.size
+        t = int(rng.choice(choices[choices != pmtok.EOS])) if choices.size > 1 else int(choices[0])
+        assert d.feed(t)
+    b = pmtok.BatchDecoder(2, scheme="compact")
+    assert b.scheme == "compact" and b.decoder(0).scheme == "compact"
+
+
+def test_token_files_record_the_scheme(tmp_path):
+    r = pmtok.encode(*torus(8, 5), scheme="compact")
+    for ext in ("json", "txt", "npy"):
+        path = tmp_path / f"t.{ext}"
+        pmtok.write_token_file(str(path), r.tokens, scheme="compact")
+        tokens, info = pmtok.read_token_file(str(path))
+        assert info["scheme"] == "compact" and np.array_equal(tokens, r.tokens)
+    path = tmp_path / "v.json"
+    pmtok.write_token_file(str(path), pmtok.encode(*torus(8, 5)).tokens)
+    assert pmtok.read_token_file(str(path))[1]["scheme"] == "vertexregen"
+    path.write_text(path.read_text().replace('"vertexregen"', '"sparse"'))
+    with pytest.raises(pmtok.ParseError, match="unknown token scheme 'sparse'"):
+        pmtok.read_token_file(str(path))
+    options = pmtok.DatasetOptions(scheme="compact")
+    import pickle
+    assert pickle.loads(pickle.dumps(options)).scheme == "compact"
