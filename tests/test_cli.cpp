@@ -537,3 +537,36 @@ TEST(Cli, DatasetShardsResumeAndRepair) {
     ASSERT_EQ(repaired.code, 0) << repaired.err;
     EXPECT_EQ(parse_json(repaired.out)["status"]["ok"], 1);
 }
+
+// --scheme compact on encode, roundtrip, stats and dataset: the files say which scheme they hold,
+// decode reads it from them, and the sequences are those of the library.
+TEST(Cli, CompactSchemeOnEveryCommandThatEncodes) {
+    TempDir dir;
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o c.json --scheme compact").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o c.npy --scheme compact").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o v.json").code, 0);
+    const TokenFile c = read_token_file(dir.file("c.json")), v = read_token_file(dir.file("v.json"));
+    EXPECT_EQ(c.vocab, Vocabulary::compact(128));
+    EXPECT_EQ(v.vocab, Vocabulary::reference(128));
+    EXPECT_EQ(read_token_file(dir.file("c.npy")).vocab, Vocabulary::compact(128));  // by its first token
+    EXPECT_EQ(read_token_file(dir.file("c.npy")).tokens, c.tokens);
+    EXPECT_LT(c.tokens.size() * 2, v.tokens.size());
+    ASSERT_EQ(pmtok_run(dir, "decode c.json -o c.obj --grid").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "decode c.npy -o n.obj --grid").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "decode v.json -o v.obj --grid").code, 0);
+    EXPECT_EQ(grid_face_set(read_mesh(dir.file("c.obj")), 128), grid_face_set(read_mesh(dir.file("v.obj")), 128));
+    EXPECT_EQ(grid_face_set(read_mesh(dir.file("n.obj")), 128), grid_face_set(read_mesh(dir.file("v.obj")), 128));
+
+    const CliRun round = pmtok_run(dir, "roundtrip " + quote(kBunny) + " --scheme compact --json");
+    EXPECT_EQ(round.code, 0) << round.err;
+    const CliRun stats = pmtok_run(dir, "stats " + quote(kBunny) + " --scheme compact --json");
+    ASSERT_EQ(stats.code, 0) << stats.err;
+    const auto j = nlohmann::json::parse(stats.out);
+    EXPECT_EQ(j["scheme"], "compact");
+    EXPECT_EQ(j["tokens"].get<size_t>(), c.tokens.size());
+    EXPECT_LE(j["escapes"].get<size_t>(), j["vsplits"].get<size_t>());
+    EXPECT_EQ(pmtok_run(dir, "stats " + quote(kBunny) + " --scheme sparse").code, 1);
+
+    ASSERT_EQ(pmtok_run(dir, "dataset " + quote(kBunny) + " -o ds --scheme compact").code, 0);
+    EXPECT_EQ(Vocabulary::from_json(slurp(dir.file("ds/vocab.json"))), Vocabulary::compact(128));
+}
