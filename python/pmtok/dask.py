@@ -146,6 +146,7 @@ def build_dataset(
     shard_size: int = 1000,
     bins: int = 128,
     engine: str = "fast",
+    scheme: str = "vertexregen",
     max_faces: int = 0,
     max_tokens: int = 0,
     augment: int = 1,
@@ -161,7 +162,7 @@ def build_dataset(
     ``summary.json``'s ``timing``), whatever the number of workers.
 
     ``inputs`` are mesh files, directories and ``@list`` files, expanded on the client as the command
-    does (``pmtok.expand_inputs``). ``client=None`` starts a ``LocalCluster`` of ``n_workers``
+    does (``pmtok.expand_inputs``); ``scheme`` is the token layout ("vertexregen" or "compact"). ``client=None`` starts a ``LocalCluster`` of ``n_workers``
     processes (default: one per core) on 127.0.0.1. The options are ``pmtok dataset``'s (``augment``
     is ``--augment``). A rerun into ``out`` reuses every complete shard, whether ``pmtok dataset`` or
     this function made it.
@@ -177,7 +178,7 @@ def build_dataset(
     paths = _pmtok.expand_inputs([inputs] if isinstance(inputs, str) else list(inputs))
     options = _pmtok.DatasetOptions(bins=bins, engine=engine, max_faces=max_faces, max_tokens=max_tokens,
                                     shard_size=shard_size, variants=augment, seed=seed, repair=repair,
-                                    repair_max=repair_max, verify=verify)
+                                    repair_max=repair_max, verify=verify, scheme=scheme)
     out = os.path.abspath(out)  # workers may run in another directory; `out` is in no output file
     _pmtok.open_dataset(paths, out, options)
     shards = _pmtok.dataset_shards(paths, options)
@@ -244,6 +245,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--shard-size", type=int, default=1000, help="Meshes (input x variant) per shard and task (default 1000)")
     ap.add_argument("--bins", type=int, default=128, help="Quantization bins per axis (default 128)")
     ap.add_argument("--engine", choices=["fast", "cgal"], default="fast", help="Simplification engine (default fast)")
+    ap.add_argument("--scheme", choices=["vertexregen", "compact"], default="vertexregen",
+                    help="Token scheme (default vertexregen; docs/format.md)")
     ap.add_argument("--max-faces", type=int, default=0, help="Skip inputs with more faces (0: no limit)")
     ap.add_argument("--max-tokens", type=int, default=0, help="Truncate sequences to this length (0: no limit)")
     ap.add_argument("--augment", type=int, default=1, help="Variants per input; variant 0 is the original (default 1)")
@@ -270,7 +273,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             return 2
     try:
         s = build_dataset(a.inputs, a.out, client=client, shard_size=a.shard_size, bins=a.bins, engine=a.engine,
-                          max_faces=a.max_faces, max_tokens=a.max_tokens, augment=a.augment, seed=a.seed,
+                          scheme=a.scheme, max_faces=a.max_faces, max_tokens=a.max_tokens, augment=a.augment, seed=a.seed,
                           repair=a.repair, repair_max=a.repair_max, verify=a.verify, n_workers=n_workers,
                           retries=a.retries, progress=not a.json)
     except (ShardFailedError, PmtokError) as e:

@@ -21,8 +21,8 @@ __all__ = [
 ]
 
 
-def _vocab_size(bins):
-    return _pmtok.vocabulary(bins)["size"]
+def _vocab_size(bins, scheme="vertexregen"):
+    return _pmtok.vocabulary(bins, scheme=scheme)["size"]
 
 
 class GuidedLogitsProcessor:
@@ -33,17 +33,19 @@ class GuidedLogitsProcessor:
     exceed pmtok's vocabulary (the extra ids are masked). Tokens not yet seen are fed to one decoder
     per row (a BatchDecoder); a row that has ended allows only <pad>. With ``max_len``, the mask offers
     only what can still be finished within ``max_len`` tokens in all, so no sequence stops inside a
-    face or a vsplit (see Decoder's ``max_tokens``).
+    face or a vsplit (see Decoder's ``max_tokens``). ``scheme`` is the token layout the model emits
+    ("vertexregen" or "compact").
 
     A token the decoder refuses (a sampler that ignored the mask) raises ValueError naming the row.
     """
 
-    def __init__(self, bins=128, batch_size=1, max_len=None):
+    def __init__(self, bins=128, batch_size=1, max_len=None, scheme="vertexregen"):
         self.bins = bins
         self.batch_size = batch_size
         self.max_len = max_len
-        self.vocab_size = _vocab_size(bins)
-        self._batch = _pmtok.BatchDecoder(batch_size, bins, max_tokens=max_len)
+        self.scheme = scheme
+        self.vocab_size = _vocab_size(bins, scheme)
+        self._batch = _pmtok.BatchDecoder(batch_size, bins, max_tokens=max_len, scheme=scheme)
         self._mask = np.zeros((batch_size, self.vocab_size), dtype=bool)
         self._fed = 0
 
@@ -82,7 +84,7 @@ class GuidedLogitsProcessor:
         return out
 
 
-def prefix_allowed_tokens_fn(bins=128, max_len=None):
+def prefix_allowed_tokens_fn(bins=128, max_len=None, scheme="vertexregen"):
     """A ``prefix_allowed_tokens_fn(batch_id, input_ids) -> list[int]`` for Hugging Face ``generate()``.
 
     The VertexRegen authors sample through this hook; their own function offers every position for
@@ -91,13 +93,13 @@ def prefix_allowed_tokens_fn(bins=128, max_len=None):
     search, is replayed from the start) and returns exactly the ids the decoder accepts.
     """
     decoders = {}
-    pad = [_pmtok.vocabulary(bins)["pad"]]  # what a refused prefix may still be followed by
+    pad = [_pmtok.vocabulary(bins, scheme=scheme)["pad"]]  # what a refused prefix may still be followed by
 
     def allowed(batch_id, input_ids):
         ids = [int(t) for t in (input_ids.tolist() if hasattr(input_ids, "tolist") else input_ids)]
         entry = decoders.get(batch_id)
         if entry is None or ids[: len(entry[1])] != entry[1]:
-            entry = (_pmtok.Decoder(bins, max_tokens=max_len), [])
+            entry = (_pmtok.Decoder(bins, max_tokens=max_len, scheme=scheme), [])
             decoders[batch_id] = entry
         decoder, fed = entry
         for t in ids[len(fed):]:
@@ -112,7 +114,7 @@ def prefix_allowed_tokens_fn(bins=128, max_len=None):
 
 @torch.no_grad()
 def sample(model, batch_size, max_len, *, bins=128, temperature=1.0, top_k=None, guided=True, generator=None,
-           device=None):
+           device=None, scheme="vertexregen"):
     """Samples ``batch_size`` sequences from ``model(input_ids) -> logits`` ((B, L) -> (B, L, V)).
 
     Starts every row with <bos> and draws one token per step from the last position's logits, divided
@@ -121,10 +123,10 @@ def sample(model, batch_size, max_len, *, bins=128, temperature=1.0, top_k=None,
     <eos> within ``max_len`` and decodes. Returns a list of 1-D int64 numpy arrays, each cut after its
     <eos> (or at max_len when unguided).
     """
-    voc = _pmtok.vocabulary(bins)
+    voc = _pmtok.vocabulary(bins, scheme=scheme)
     device = device or next(iter(model.parameters())).device
     ids = torch.full((batch_size, 1), voc["bos"], dtype=torch.long, device=device)
-    processor = GuidedLogitsProcessor(bins, batch_size, max_len) if guided else None
+    processor = GuidedLogitsProcessor(bins, batch_size, max_len, scheme) if guided else None
     finished = torch.zeros(batch_size, dtype=torch.bool, device=device)
     while ids.shape[1] < max_len and not bool(finished.all()):
         logits = model(ids)[:, -1, :].float()
@@ -180,7 +182,9 @@ class ShardDataset(torch.utils.data.Dataset):
         if not os.path.exists(vocab_path):
             raise FileNotFoundError(f"{root}: no vocab.json (not a pmtok dataset directory, or not finished)")
         with open(vocab_path) as f:
-            self.bins = json.load(f)["bins"]
+            vocab = json.load(f)
+        self.bins = vocab["bins"]
+        self.scheme = vocab.get("scheme", "vertexregen")  # datasets from before schemes are vertexregen
         token_files = sorted(glob.glob(os.path.join(root, "tokens-*.npy")))
         self._tokens, self._offsets, self._starts = [], [], [0]
         for path in token_files:
@@ -209,18 +213,18 @@ class ShardDataset(torch.utils.data.Dataset):
         offsets = self._offsets[shard]
         tokens = self._tokens[shard][int(offsets[i]): int(offsets[i + 1])]
         if self.augment is not None:
-            pm = _pmtok.ProgressiveMesh.from_tokens(tokens, self.bins)
-            tokens = pm.augmented(self.seed, index, self.epoch + 1, self.augment).tokens()
+            pm = _pmtok.ProgressiveMesh.from_tokens(tokens, self.bins, scheme=self.scheme)
+            tokens = pm.augmented(self.seed, index, self.epoch + 1, self.augment).tokens(scheme=self.scheme)
         if self.max_len is not None and len(tokens) > self.max_len:
-            tokens = _pmtok.truncate_tokens(tokens, self.max_len, self.bins)
+            tokens = _pmtok.truncate_tokens(tokens, self.max_len, self.bins, scheme=self.scheme)
         return tokens
 
 
 class MeshDataset(torch.utils.data.Dataset):
     """Tokenizes mesh files on the fly, in DataLoader workers.
 
-    Item ``i`` encodes ``paths[i]`` (pmtok.encode_file with ``bins``, ``engine``, ``max_tokens`` and
-    ``repair``). With ``augment``, the mesh is first transformed by
+    Item ``i`` encodes ``paths[i]`` (pmtok.encode_file with ``bins``, ``engine``, ``max_tokens``,
+    ``repair`` and ``scheme``). With ``augment``, the mesh is first transformed by
     random_augmentation(seed, i, epoch + 1) (a quarter turn, a scale in [0.9, 1.1] and a shift), so the
     tokens are a function of (seed, epoch, index) only, whatever the worker count; call ``set_epoch``
     each epoch. A rejected or unreadable mesh gives None when ``on_error="skip"`` (collate drops it),
@@ -229,12 +233,12 @@ class MeshDataset(torch.utils.data.Dataset):
     """
 
     def __init__(self, paths, *, bins=128, engine="fast", max_tokens=None, repair=False, augment=False, seed=0,
-                 on_error="skip"):
+                 on_error="skip", scheme="vertexregen"):
         if on_error not in ("skip", "report", "raise"):
             raise ValueError("on_error: expected 'skip', 'report' or 'raise'")
         self.paths = list(paths)
         self.bins, self.engine, self.max_tokens, self.repair = bins, engine, max_tokens, repair
-        self.augment, self.seed, self.on_error = augment, seed, on_error
+        self.augment, self.seed, self.on_error, self.scheme = augment, seed, on_error, scheme
         self.epoch = 0
 
     def set_epoch(self, epoch):
@@ -248,7 +252,7 @@ class MeshDataset(torch.utils.data.Dataset):
         augmentation = _pmtok.random_augmentation(self.seed, index, self.epoch + 1) if self.augment else None
         try:
             r = _pmtok.encode_file(path, bins=self.bins, engine=self.engine, max_tokens=self.max_tokens,
-                                   repair=self.repair, augmentation=augmentation)
+                                   repair=self.repair, augmentation=augmentation, scheme=self.scheme)
         except (MeshRejected, PmtokError) as e:
             if self.on_error == "raise":
                 raise

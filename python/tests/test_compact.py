@@ -75,3 +75,20 @@ def test_token_files_record_the_scheme(tmp_path):
     options = pmtok.DatasetOptions(scheme="compact")
     import pickle
     assert pickle.loads(pickle.dumps(options)).scheme == "compact"
+
+
+def test_torch_pieces_take_the_scheme(tmp_path):
+    torch = pytest.importorskip("torch")
+    import pmtok.torch as pt
+
+    s = pmtok.build_dataset([str(DATA / "bunny.obj")], str(tmp_path / "ds"), scheme="compact")
+    assert s["status"]["ok"] == 1
+    ds = pt.ShardDataset(str(tmp_path / "ds"), max_len=300)
+    assert ds.scheme == "compact" and len(ds[0]) <= 300
+    pmtok.decode(ds[0], scheme="compact")  # the crop is a valid compact sequence
+    processor = pt.GuidedLogitsProcessor(batch_size=1, scheme="compact")
+    scores = processor(torch.tensor([[5]]), torch.zeros(1, processor.vocab_size))
+    allowed = torch.isfinite(scores[0]).nonzero().flatten().tolist()
+    d = pmtok.Decoder(scheme="compact")
+    d.feed(5)
+    assert allowed == np.flatnonzero(d.allowed()).tolist()
