@@ -24,13 +24,20 @@ namespace {
 const Vocabulary kVocab = Vocabulary::compact(128);
 const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10}, T{3, 3, 3};
 // The compact layout for 128 bins: <pad> 0, <eos> 2, <sep> 3, <nil> 4, <bos> 5, coordinate q at
-// 6 + q, low digit d at 134 + d, high digit d at 390 + d, offset cell i at 646 + i (i < 729).
+// 6 + q, low digit d at 134 + d, high digit d at 390 + d, offset cell i at 646 + i (i < 729), block
+// i at 1375 + i (i < 26).
 constexpr Token bos = 5, eos = 2, sep = 3;
 constexpr Token c(int q) { return Token(q + 6); }
 constexpr Token low(int d) { return Token(134 + d); }
 constexpr Token high(int d) { return Token(390 + d); }
 // The offset (dx, dy, dz) in [-4, 4]^3: cell ((dx + 4) * 9 + dy + 4) * 9 + dz + 4.
 constexpr Token delta(int dx, int dy, int dz) { return Token(646 + ((dx + 4) * 9 + dy + 4) * 9 + dz + 4); }
+// The block (cx, cy, cz) in [-1, 1]^3 but 0 (t - anchor = 9 * c + an offset): cell (cx + 1) * 9 +
+// (cy + 1) * 3 + cz + 1, less one past the centre (13).
+constexpr Token block(int cx, int cy, int cz) {
+    const int cell = (cx + 1) * 9 + (cy + 1) * 3 + cz + 1;
+    return Token(1375 + (cell > 13 ? cell - 1 : cell));
+}
 
 ProgressiveMesh encode_generated(const Mesh& m, uint32_t bins = 128) {
     const Prepared p = prepare(m, {bins});
@@ -50,13 +57,14 @@ void fails_with(const std::vector<Token>& tokens, const std::string& reason) {
 
 TEST(CompactVocabulary, LayoutAndJson) {
     EXPECT_EQ(kVocab.scheme, Scheme::compact);
-    EXPECT_EQ(kVocab.size(), 1375u);
+    EXPECT_EQ(kVocab.size(), 1401u);
     EXPECT_EQ(kVocab.bos, bos);
     EXPECT_EQ(kVocab.coord(0), c(0));
     EXPECT_EQ(kVocab.low_offset, low(0));
     EXPECT_EQ(kVocab.high_offset, high(0));
     EXPECT_EQ(kVocab.delta_offset, delta(-4, -4, -4));
-    EXPECT_EQ(size_t(delta(4, 4, 4)) + 1, kVocab.size());
+    EXPECT_EQ(size_t(delta(4, 4, 4)) + 1, size_t(block(-1, -1, -1)));
+    EXPECT_EQ(size_t(block(1, 1, 1)) + 1, kVocab.size());
     EXPECT_EQ(Vocabulary::from_json(kVocab.to_json()), kVocab);
     EXPECT_NE(kVocab.to_json().find("\"scheme\":\"compact\""), std::string::npos);
     // Files from before the scheme field are vertexregen; an unknown scheme is refused by name.
@@ -116,6 +124,23 @@ TEST(CompactGolden, TriangleWithABoundarySplitAndAnEscape) {
     EXPECT_EQ(st.boundary_vsplits, 1u);
     EXPECT_EQ(st.escapes, 1u);
     EXPECT_TRUE(same_mesh(decode_level(expected, kVocab, 1), QuantizedMesh{128, {A, B, C, far}, {{0, 1, 2}, {0, 3, 1}}}));
+}
+
+TEST(CompactGolden, ABlockThenAnOffsetWithinIt) {
+    // The tetrahedron again, t = (17, 3, 0): from the anchor (5, 0, 5) that is (12, 3, -5), beyond the
+    // offsets (4 cells) but within the blocks' reach (9 * 1 + 4 = 13 cells per axis):
+    // (12, 3, -5) = 9 * (1, 0, -1) + (3, 3, 4).
+    const QuantizedMesh base{128, {A, B, C, D}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+    const GridPoint t{17, 3, 0};
+    const ProgressiveMesh pm{base, {VSplit{A, B, D, t, true, true}}};
+    const std::vector<Token> tokens = serialize(pm, kVocab);
+    ASSERT_EQ(tokens.size(), 38u + 5);  // <bos> M0 <sep>, then 4 tokens and <eos>
+    EXPECT_EQ(std::vector<Token>(tokens.begin() + 38, tokens.end()),
+              (std::vector<Token>{low(0), low(3), block(1, 0, -1), delta(3, 3, 4), eos}));
+    EXPECT_EQ(decode(tokens, kVocab).splits[0], pm.splits[0]);
+    // (20, 3, 0) is 15 cells from the anchor in x: beyond the blocks, 3 coordinates.
+    const std::vector<Token> far = serialize(ProgressiveMesh{base, {VSplit{A, B, D, {20, 3, 0}, true, true}}}, kVocab);
+    EXPECT_EQ(std::vector<Token>(far.begin() + 40, far.end()), (std::vector<Token>{c(20), c(3), c(0), eos}));
 }
 
 TEST(CompactRoundtrip, EveryLevelMatchesTheReplay) {
@@ -280,6 +305,9 @@ TEST(CompactMalformed, RejectedWithReasonAndPosition) {
     fails_with(with(40, {delta(-2, 0, 0)}), "token 40 (id " + std::to_string(delta(-2, 0, 0)) + "): t_off_grid");
     fails_with(with(40, {c(1), c(1), c(1)}), "token 42 (id 7): escape_in_reach");  // an offset token reaches it
     fails_with(with(40, {low(0)}), "token 40 (id 134): unexpected_token");
+    fails_with(with(40, {block(-1, 0, 0)}), "token 40 (id " + std::to_string(block(-1, 0, 0)) + "): t_off_grid");  // x -12..-4
+    fails_with(with(40, {block(1, 0, 0), c(0)}), "token 41 (id 6): unexpected_token");  // a block wants an offset
+    fails_with(with(40, {block(1, 0, 0), block(1, 0, 0)}), "token 41");
     std::vector<Token> after = good;
     after.push_back(low(0));
     fails_with(after, "after_eos");

@@ -40,6 +40,10 @@ struct Vocabulary {
     // compact only: t - anchor in [-delta_radius, delta_radius]^3 is one token from delta_offset.
     uint32_t delta_radius = 0;
     Token delta_offset = 0;
+    // compact only: beyond the offsets, t - anchor = side * c + f with side = 2 * delta_radius + 1,
+    // c in [-coarse_radius, coarse_radius]^3 (not 0) one token from coarse_offset, then f an offset token.
+    uint32_t coarse_radius = 0;
+    Token coarse_offset = 0;
 
     static Vocabulary reference(uint32_t bins);
     // MeshXL's layout: coordinates first (q is token q), then <pad> <bos> <eos> <sep> <nil>.
@@ -58,6 +62,8 @@ struct Vocabulary {
     bool is_low(Token t) const { return t >= low_offset && uint32_t(t - low_offset) < digit_base; }
     bool is_high(Token t) const { return t >= high_offset && uint32_t(t - high_offset) < digit_base; }
     bool is_delta(Token t) const { return t >= delta_offset && uint32_t(t - delta_offset) < delta_count(); }
+    uint32_t coarse_count() const { return (2 * coarse_radius + 1) * (2 * coarse_radius + 1) * (2 * coarse_radius + 1) - 1; }
+    bool is_coarse(Token t) const { return t >= coarse_offset && uint32_t(t - coarse_offset) < coarse_count(); }
     // Throws pmtok::Error(invalid_argument) when ids collide or exceed 16 bits, or bins is out of range.
     void validate() const;
 

@@ -1,8 +1,9 @@
 // The compact split phase (docs/format.md, "The compact scheme"): s as a vertex number, l and r as
 // one number (their places in s's canonical ring, <nil> included), t as one offset token from the
-// anchor or, beyond the offsets' reach, 3 coordinates. Numbers are digit tokens: high* low, no
+// anchor, a block token and an offset within the block, or, beyond the blocks' reach, 3 coordinates. Numbers are digit tokens: high* low, no
 // leading zero. Every number below its bound is valid, so a number's check is a range check.
 #include <algorithm>
+#include <array>
 
 #include "decoder/mask_bits.hpp"
 #include "decoder/split_phase.hpp"
@@ -137,62 +138,107 @@ private:
     }
 
     // ---- t -----------------------------------------------------------------------------------
-    int32_t radius() const { return int32_t(vocab_.delta_radius); }
-    const GridPoint& sp() const { return anchor_; }  // the offsets' centre
-    bool near(int axis, int32_t c) const { return std::abs(c - int32_t(sp()[axis])) <= radius(); }
-    // Cells of the offsets' box on `axis` that are on the grid.
-    int32_t lo(int axis) const { return std::max(0, int32_t(sp()[axis]) - radius()); }
-    int32_t hi(int axis) const { return std::min(int32_t(vocab_.bins) - 1, int32_t(sp()[axis]) + radius()); }
-    int32_t span(int axis) const { return hi(axis) - lo(axis) + 1; }
-    uint32_t column_in_box(uint16_t x, uint16_t y) const {  // occupied cells of column (x, y) in the box's z range
+    // t is an offset from the anchor within `fine` cells per axis, or from the centre of a block
+    // (anchor + side * c), or an escape to coordinates beyond `reach` cells of the anchor.
+    using Centre = std::array<int32_t, 3>;
+    struct Box {  // cells within a radius of a centre, clipped to the grid
+        int32_t lo[3], hi[3];
+        bool empty() const { return lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]; }
+        int32_t span(int a) const { return hi[a] - lo[a] + 1; }
+        bool has(int a, int32_t c) const { return c >= lo[a] && c <= hi[a]; }
+    };
+    Box box(const Centre& c, int32_t radius) const {
+        Box b;
+        for (int a = 0; a < 3; ++a)
+            b.lo[a] = std::max(0, c[a] - radius), b.hi[a] = std::min(int32_t(vocab_.bins) - 1, c[a] + radius);
+        return b;
+    }
+    int32_t side() const { return int32_t(2 * vocab_.delta_radius + 1); }
+    int32_t fine() const { return int32_t(vocab_.delta_radius); }
+    int32_t reach() const { return fine() + side() * int32_t(vocab_.coarse_radius); }
+    Centre anchor() const { return {anchor_[0], anchor_[1], anchor_[2]}; }
+    Centre block_centre(Token t) const {
+        const compact::GridOffset c = compact::coarse_of(vocab_, t - vocab_.coarse_offset);
+        return {anchor_[0] + side() * c[0], anchor_[1] + side() * c[1], anchor_[2] + side() * c[2]};
+    }
+    uint32_t column_in(const Box& b, uint16_t x, uint16_t y) const {  // occupied cells of column (x, y) in b's z range
         uint32_t k = 0;
-        for (uint16_t z : occupancy_.column(x, y)) k += near(2, z);
+        for (uint16_t z : occupancy_.column(x, y)) k += b.has(2, z);
         return k;
     }
 
-    // A free cell outside the box exists in plane x / column (x, y): the escape may go on.
+    // A free cell out of reach exists in plane x / column (x, y): the escape may go on.
     bool escape_x_ok(uint16_t x) const {
+        const Box b = box(anchor(), reach());
         const uint64_t cells = uint64_t(vocab_.bins) * vocab_.bins, taken = occupancy_.in_plane(x);
-        const uint64_t box = near(0, x) ? uint64_t(span(1)) * span(2) : 0;
-        if (taken + box < cells) return true;
+        const uint64_t in_box = b.has(0, x) ? uint64_t(b.span(1)) * b.span(2) : 0;
+        if (taken + in_box < cells) return true;
         uint64_t taken_in_box = 0;
-        if (box)
-            for (int32_t y = lo(1); y <= hi(1); ++y) taken_in_box += column_in_box(x, uint16_t(y));
-        return cells - box > taken - taken_in_box;
+        if (in_box)
+            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) taken_in_box += column_in(b, x, uint16_t(y));
+        return cells - in_box > taken - taken_in_box;
     }
     bool escape_y_ok(uint16_t x, uint16_t y) const {
-        const uint64_t taken = occupancy_.in_column(x, y), box = near(0, x) && near(1, y) ? uint64_t(span(2)) : 0;
-        if (taken + box < vocab_.bins) return true;
-        return vocab_.bins - box > taken - (box ? column_in_box(x, y) : 0);
+        const Box b = box(anchor(), reach());
+        const uint64_t taken = occupancy_.in_column(x, y), in_box = b.has(0, x) && b.has(1, y) ? uint64_t(b.span(2)) : 0;
+        if (taken + in_box < vocab_.bins) return true;
+        return vocab_.bins - in_box > taken - (in_box ? column_in(b, x, y) : 0);
+    }
+    // Some cell within `fine` of c is on the grid and free: the block's token may be followed by an offset.
+    bool block_has_free(const Centre& c) const {
+        const Box b = box(c, fine());
+        if (b.empty()) return false;
+        const int32_t n = b.span(2);
+        for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x)
+            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) {
+                if (!dense_.empty() ? (~row_bits(row(x, y), b.lo[2], n) & ((uint64_t(1) << n) - 1)) != 0
+                                    : column_in(b, uint16_t(x), uint16_t(y)) < uint32_t(n))
+                    return true;
+            }
+        return false;
     }
 
     DecodeError check_t(Token t) const {
+        if (!coarse_ && tk_ == 0 && vocab_.is_coarse(t)) {
+            const Centre c = block_centre(t);
+            if (box(c, fine()).empty()) return DecodeError::t_off_grid;
+            return block_has_free(c) ? DecodeError::none : DecodeError::t_occupied;
+        }
         if (tk_ == 0 && vocab_.is_delta(t)) {
+            const Centre centre = coarse_ ? centre_ : anchor();
             const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
             GridPoint p;
             for (int a = 0; a < 3; ++a) {
-                const int32_t c = int32_t(sp()[a]) + d[a];
+                const int32_t c = centre[a] + d[a];
                 if (c < 0 || c >= int32_t(vocab_.bins)) return DecodeError::t_off_grid;
                 p[a] = uint16_t(c);
             }
             return mesh_.find(p) == kNil ? DecodeError::none : DecodeError::t_occupied;
         }
-        if (!vocab_.is_coord(t)) return DecodeError::unexpected_token;
+        if (coarse_ || !vocab_.is_coord(t)) return DecodeError::unexpected_token;
         const uint16_t c = vocab_.value(t);
         switch (tk_) {
             case 0: return escape_x_ok(c) ? DecodeError::none : DecodeError::t_occupied;
             case 1: return escape_y_ok(pending_[0], c) ? DecodeError::none : DecodeError::t_occupied;
-            default:
-                if (near(0, pending_[0]) && near(1, pending_[1]) && near(2, c)) return DecodeError::escape_in_reach;
+            default: {
+                const Box b = box(anchor(), reach());
+                if (b.has(0, pending_[0]) && b.has(1, pending_[1]) && b.has(2, c)) return DecodeError::escape_in_reach;
                 return mesh_.find({pending_[0], pending_[1], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
+            }
         }
     }
 
     void advance_t(Token t) {
         GridPoint p;
+        if (vocab_.is_coarse(t)) {
+            centre_ = block_centre(t);
+            coarse_ = true;
+            return;
+        }
         if (vocab_.is_delta(t)) {
+            const Centre centre = coarse_ ? centre_ : anchor();
             const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
-            for (int a = 0; a < 3; ++a) p[a] = uint16_t(int32_t(sp()[a]) + d[a]);
+            for (int a = 0; a < 3; ++a) p[a] = uint16_t(centre[a] + d[a]);
         } else if (tk_ < 2) {
             pending_[tk_++] = vocab_.value(t);
             return;
@@ -203,6 +249,7 @@ private:
         occupy(p);
         field_ = Field::s;
         tk_ = 0;
+        coarse_ = false;
         s_ = l_ = r_ = kNil;
     }
 
@@ -211,26 +258,38 @@ private:
         return Token(vocab_.delta_offset + compact::delta_index(vocab_, {dx, dy, dz}));
     }
 
-    void fill_t(uint64_t* mask) const {
-        const GridPoint& s = sp();
-        if (tk_ == 0) {
-            const int32_t z0 = lo(2), n = span(2);
-            for (int32_t x = lo(0); x <= hi(0); ++x)
-                for (int32_t y = lo(1); y <= hi(1); ++y) {
-                    const int32_t dx = x - s[0], dy = y - s[1];
-                    const Token first = delta_token(dx, dy, z0 - s[2]);  // the row's tokens are consecutive
-                    if (!dense_.empty()) {
-                        or_bits(mask, first, ~row_bits(row(x, y), z0, n) & ((uint64_t(1) << n) - 1));
-                        continue;
-                    }
-                    allow_range(mask, first, size_t(first) + size_t(n));
-                    for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
-                        if (near(2, z)) forbid(mask, delta_token(dx, dy, int32_t(z) - s[2]));
+    // The offset tokens from `centre` whose cells are on the grid and free.
+    void allow_offsets(uint64_t* mask, const Centre& centre) const {
+        const Box b = box(centre, fine());
+        if (b.empty()) return;
+        const int32_t n = b.span(2);
+        for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x)
+            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) {
+                const int32_t dx = x - centre[0], dy = y - centre[1];
+                const Token first = delta_token(dx, dy, b.lo[2] - centre[2]);  // the row's tokens are consecutive
+                if (!dense_.empty()) {
+                    or_bits(mask, first, ~row_bits(row(x, y), b.lo[2], n) & ((uint64_t(1) << n) - 1));
+                    continue;
                 }
-            // Escapes: a plane out of the offsets' reach has a free cell unless it is full.
+                allow_range(mask, first, size_t(first) + size_t(n));
+                for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
+                    if (b.has(2, z)) forbid(mask, delta_token(dx, dy, int32_t(z) - centre[2]));
+            }
+    }
+
+    void fill_t(uint64_t* mask) const {
+        if (coarse_) return allow_offsets(mask, centre_);
+        const Box reach_box = box(anchor(), reach());
+        if (tk_ == 0) {
+            allow_offsets(mask, anchor());
+            for (uint32_t i = 0; i < vocab_.coarse_count(); ++i) {
+                const Token t = Token(vocab_.coarse_offset + i);
+                if (block_has_free(block_centre(t))) allow(mask, t);
+            }
+            // Escapes: a plane out of reach has a free cell unless it is full.
             allow_coords(mask, vocab_);
             for (uint16_t x : occupancy_.full_xs()) forbid(mask, vocab_.coord(x));
-            for (int32_t x = lo(0); x <= hi(0); ++x)
+            for (int32_t x = reach_box.lo[0]; x <= reach_box.hi[0]; ++x)
                 if (!escape_x_ok(uint16_t(x))) forbid(mask, vocab_.coord(uint16_t(x)));
             return;
         }
@@ -239,15 +298,15 @@ private:
             allow_coords(mask, vocab_);
             for (uint16_t y : occupancy_.ys(x))
                 if (occupancy_.in_column(x, y) >= vocab_.bins) forbid(mask, vocab_.coord(y));
-            if (near(0, x))
-                for (int32_t y = lo(1); y <= hi(1); ++y)
+            if (reach_box.has(0, x))
+                for (int32_t y = reach_box.lo[1]; y <= reach_box.hi[1]; ++y)
                     if (!escape_y_ok(x, uint16_t(y))) forbid(mask, vocab_.coord(uint16_t(y)));
             return;
         }
         allow_coords(mask, vocab_);
         for (uint16_t z : occupancy_.column(pending_[0], pending_[1])) forbid(mask, vocab_.coord(z));
-        if (near(0, pending_[0]) && near(1, pending_[1]))
-            for (int32_t z = lo(2); z <= hi(2); ++z) forbid(mask, vocab_.coord(uint16_t(z)));
+        if (reach_box.has(0, pending_[0]) && reach_box.has(1, pending_[1]))
+            for (int32_t z = reach_box.lo[2]; z <= reach_box.hi[2]; ++z) forbid(mask, vocab_.coord(uint16_t(z)));
     }
 
     Field field_ = Field::s;
@@ -258,6 +317,8 @@ private:
     uint64_t pairs_ = 0;          // how many (l, r) numbers s's ring has
     uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
     GridPoint anchor_{};
+    bool coarse_ = false;  // a block token was read: the offset within it comes next
+    Centre centre_{};       // that block's centre
     std::vector<uint64_t> dense_;  // a bit per cell, up to kDenseBins
     uint32_t row_words_ = 0;
     uint16_t pending_[2] = {};  // t's escape coordinates so far

@@ -53,6 +53,31 @@ int64_t delta_index(const Vocabulary& vocab, const GridOffset& d) {
     return ((d[0] + r) * side + (d[1] + r)) * side + (d[2] + r);
 }
 
+GridOffset coarse_block(const Vocabulary& vocab, const GridOffset& d) {
+    const int32_t side = int32_t(2 * vocab.delta_radius + 1), r = int32_t(vocab.delta_radius);
+    GridOffset c;
+    for (int i = 0; i < 3; ++i) {
+        const int32_t x = d[i] + r;  // floor division, for negative offsets too
+        c[i] = x >= 0 ? x / side : -((side - 1 - x) / side);
+    }
+    return c;
+}
+
+int64_t coarse_index(const Vocabulary& vocab, const GridOffset& c) {
+    const int32_t side = int32_t(2 * vocab.coarse_radius + 1), r = int32_t(vocab.coarse_radius);
+    for (int32_t x : c)
+        if (x < -r || x > r) return -1;
+    const int32_t cell = ((c[0] + r) * side + (c[1] + r)) * side + (c[2] + r), centre = side * side * side / 2;
+    if (cell == centre) return -1;
+    return cell > centre ? cell - 1 : cell;
+}
+
+GridOffset coarse_of(const Vocabulary& vocab, uint32_t index) {
+    const int32_t side = int32_t(2 * vocab.coarse_radius + 1), r = int32_t(vocab.coarse_radius);
+    const int32_t centre = side * side * side / 2, cell = int32_t(index) >= centre ? int32_t(index) + 1 : int32_t(index);
+    return {cell / (side * side) - r, (cell / side) % side - r, cell % side - r};
+}
+
 size_t split_end(const std::vector<Token>& tokens, size_t i, const Vocabulary& vocab) {
     const size_t n = tokens.size();
     auto number = [&] {  // high* low
@@ -62,6 +87,7 @@ size_t split_end(const std::vector<Token>& tokens, size_t i, const Vocabulary& v
         return true;
     };
     if (!number() || !number() || i >= n) return 0;
+    if (vocab.is_coarse(tokens[i])) return i + 1 < n && vocab.is_delta(tokens[i + 1]) ? i + 2 : 0;  // block, offset
     if (vocab.is_delta(tokens[i])) return i + 1;
     for (int k = 0; k < 3; ++k, ++i)
         if (i >= n || !vocab.is_coord(tokens[i])) return 0;

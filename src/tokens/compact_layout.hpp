@@ -37,6 +37,13 @@ GridPoint anchor(const GridPoint& s, const GridPoint* l, const GridPoint* r);
 GridOffset delta_offset(const Vocabulary& vocab, uint32_t index);
 int64_t delta_index(const Vocabulary& vocab, const GridOffset& d);
 
+// Beyond the offsets: d = side * c + f, f in [-R, R]^3 (side = 2R + 1). The block c of an offset
+// (c = 0 when d has an offset token), the index of a block's token (-1 for 0 or beyond the coarse
+// radius), and the block of a coarse token index.
+GridOffset coarse_block(const Vocabulary& vocab, const GridOffset& d);
+int64_t coarse_index(const Vocabulary& vocab, const GridOffset& c);
+GridOffset coarse_of(const Vocabulary& vocab, uint32_t index);
+
 // Where the vsplit starting at tokens[i] ends, from the token layout alone (decode() checks it
 // against the mesh); 0 when the tokens there are not a whole vsplit.
 size_t split_end(const std::vector<Token>& tokens, size_t i, const Vocabulary& vocab);

@@ -74,14 +74,24 @@ std::vector<Token> serialize_compact(const ProgressiveMesh& pm, const Vocabulary
         const GridPoint a = compact::anchor(v.s, v.has_l ? &v.l : nullptr, v.has_r ? &v.r : nullptr);
         const compact::GridOffset d{int32_t(v.t[0]) - a[0], int32_t(v.t[1]) - a[1], int32_t(v.t[2]) - a[2]};
         const int64_t delta = compact::delta_index(vocab, d);
-        if (delta >= 0) split.push_back(Token(vocab.delta_offset + delta));
-        else append_point(split, vocab, v.t);
+        const compact::GridOffset c = compact::coarse_block(vocab, d);
+        const int64_t coarse = compact::coarse_index(vocab, c);
+        const int32_t side = int32_t(2 * vocab.delta_radius + 1);
+        if (delta >= 0) {
+            split.push_back(Token(vocab.delta_offset + delta));
+        } else if (coarse >= 0) {
+            split.push_back(Token(vocab.coarse_offset + coarse));
+            const compact::GridOffset f{d[0] - side * c[0], d[1] - side * c[1], d[2] - side * c[2]};
+            split.push_back(Token(vocab.delta_offset + compact::delta_index(vocab, f)));
+        } else {
+            append_point(split, vocab, v.t);
+        }
         if (max_tokens && out.size() + split.size() + 1 > max_tokens) break;
         out.insert(out.end(), split.begin(), split.end());
         mesh.apply(s, l, r, v.t);
         ++st.vsplits;
         st.boundary_vsplits += v.is_boundary();
-        st.escapes += delta < 0;
+        st.escapes += delta < 0 && coarse < 0;
     }
     out.push_back(vocab.eos);
     st.dropped_vsplits = pm.splits.size() - st.vsplits;

@@ -30,6 +30,7 @@ namespace {
 // 4 cells per axis (77% of t on the dev corpus).
 constexpr uint32_t kCompactDigitBase = 256;
 constexpr uint32_t kCompactDeltaRadius = 4;
+constexpr uint32_t kCompactCoarseRadius = 1;  // blocks of 9 cells: t within 13 cells of the anchor in 2 tokens (93%)
 }  // namespace
 
 Vocabulary Vocabulary::compact(uint32_t bins) {
@@ -40,11 +41,12 @@ Vocabulary Vocabulary::compact(uint32_t bins) {
     v.coord_offset = 6;
     v.digit_base = kCompactDigitBase;
     v.delta_radius = kCompactDeltaRadius;
-    const uint32_t low = 6 + bins, high = low + v.digit_base, delta = high + v.digit_base;
-    if (delta + v.delta_count() > 65536)
+    v.coarse_radius = kCompactCoarseRadius;
+    const uint32_t low = 6 + bins, high = low + v.digit_base, delta = high + v.digit_base, coarse = delta + v.delta_count();
+    if (coarse + v.coarse_count() > 65536)
         throw Error(ErrorKind::invalid_argument, "vocabulary: the compact scheme's ids exceed 16 bits for " +
                                                      std::to_string(bins) + " bins");
-    v.low_offset = Token(low), v.high_offset = Token(high), v.delta_offset = Token(delta);
+    v.low_offset = Token(low), v.high_offset = Token(high), v.delta_offset = Token(delta), v.coarse_offset = Token(coarse);
     v.validate();
     return v;
 }
@@ -74,7 +76,7 @@ size_t Vocabulary::size() const {
                                              size_t(eos) + 1, size_t(sep) + 1, size_t(nil) + 1});
     if (scheme != Scheme::compact) return special;
     return std::max<size_t>({special, size_t(low_offset) + digit_base, size_t(high_offset) + digit_base,
-                             size_t(delta_offset) + delta_count()});
+                             size_t(delta_offset) + delta_count(), size_t(coarse_offset) + coarse_count()});
 }
 
 void Vocabulary::validate() const {
@@ -91,12 +93,16 @@ void Vocabulary::validate() const {
             if (special[i] == special[j]) throw Error(ErrorKind::invalid_argument, "vocabulary: two special tokens share an id");
     }
     if (scheme != Scheme::compact) return;
-    if (digit_base < 2 || delta_radius < 1 || delta_radius > 15)
-        throw Error(ErrorKind::invalid_argument, "vocabulary: compact digit_base must be >= 2 and delta_radius in [1, 15]");
+    if (digit_base < 2 || delta_radius < 1 || delta_radius > 15 || coarse_radius < 1 || coarse_radius > 7)
+        throw Error(ErrorKind::invalid_argument,
+                    "vocabulary: compact digit_base must be >= 2, delta_radius in [1, 15], coarse_radius in [1, 7]");
     // The ranges [offset, offset + length) must fit 16 bits and not overlap each other or a special id.
-    const std::pair<size_t, size_t> ranges[] = {{coord_offset, bins}, {low_offset, digit_base},
-                                                {high_offset, digit_base}, {delta_offset, delta_count()}};
-    for (size_t i = 0; i < 4; ++i) {
+    const std::pair<size_t, size_t> ranges[] = {{coord_offset, bins},
+                                                {low_offset, digit_base},
+                                                {high_offset, digit_base},
+                                                {delta_offset, delta_count()},
+                                                {coarse_offset, coarse_count()}};
+    for (size_t i = 0; i < 5; ++i) {
         const auto [lo, n] = ranges[i];
         if (lo + n > 65536) throw Error(ErrorKind::invalid_argument, "vocabulary: compact ids exceed 16 bits");
         for (Token t : special)
@@ -116,6 +122,7 @@ std::string Vocabulary::to_json() const {
     if (scheme == Scheme::compact) {
         j["digit_base"] = digit_base, j["low_offset"] = low_offset, j["high_offset"] = high_offset;
         j["delta_radius"] = delta_radius, j["delta_offset"] = delta_offset;
+        j["coarse_radius"] = coarse_radius, j["coarse_offset"] = coarse_offset;
     }
     j["size"] = size();
     return j.dump();
@@ -154,6 +161,7 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
     if (v.scheme == Scheme::compact) {
         field("digit_base", v.digit_base), field("low_offset", v.low_offset), field("high_offset", v.high_offset);
         field("delta_radius", v.delta_radius), field("delta_offset", v.delta_offset);
+        field("coarse_radius", v.coarse_radius), field("coarse_offset", v.coarse_offset);
     }
     try {
         v.validate();
@@ -166,6 +174,7 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
 bool Vocabulary::operator==(const Vocabulary& o) const {
     return scheme == o.scheme && digit_base == o.digit_base && low_offset == o.low_offset &&
            high_offset == o.high_offset && delta_radius == o.delta_radius && delta_offset == o.delta_offset &&
+           coarse_radius == o.coarse_radius && coarse_offset == o.coarse_offset &&
            bins == o.bins && pad == o.pad && bos == o.bos && eos == o.eos && sep == o.sep && nil == o.nil &&
            coord_offset == o.coord_offset;
 }
