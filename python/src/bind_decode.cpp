@@ -70,13 +70,15 @@ void bind_decode(py::module_& m) {
             if (v.scheme == Scheme::compact) {
                 d["digit_base"] = v.digit_base, d["low_offset"] = v.low_offset, d["high_offset"] = v.high_offset;
                 d["delta_radius"] = v.delta_radius, d["delta_offset"] = v.delta_offset;
+                d["coarse_radius"] = v.coarse_radius, d["coarse_offset"] = v.coarse_offset;
             }
             d["size"] = v.size();
             return d;
         },
         py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen",
         "The token ids of a scheme's vocabulary. vertexregen: <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, grid value "
-        "q is q + 5. compact: <bos> 5, coordinates from 6, then low digits, high digits and offsets (docs/format.md).");
+        "q is q + 5. compact: <bos> 5, coordinates from 6, then low digits, high digits, offsets and blocks "
+        "(docs/format.md).");
 
     m.def(
         "decode",
