@@ -1,9 +1,10 @@
-// The decoder on arbitrary token streams. Byte 0 picks bins (2..17) and a token budget (none, or
-// 12..267); each later byte is a token id modulo the vocabulary size (so most are valid). Promises
-// checked on every step: accepts() and the mask agree with feed(); while not done, the mask is never
-// empty (every accepted prefix can be completed); a refused token changes nothing; after every
-// completed vsplit the mesh is a valid oriented manifold; with a budget, the sequence never
-// outgrows it.
+// The decoder on arbitrary token streams. Byte 0 picks bins (2..17) and the scheme (its bit 4:
+// compact), byte 1 a token budget (none, or 12..); each later byte (two bytes, little-endian, for
+// the compact scheme's larger vocabulary) is a token id modulo the vocabulary size (so most are
+// valid). Promises checked on every step: accepts() and the mask agree with feed(); while not done,
+// the mask is never empty (every accepted prefix can be completed); a refused token changes nothing;
+// after every completed vsplit the mesh is a valid oriented manifold; with a budget, the sequence
+// never outgrows it.
 #include <cstdint>
 #include <vector>
 
@@ -16,10 +17,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const uint32_t bins = 2 + data[0] % 16;
     pmtok::DecoderOptions options;
     if (data[1] & 1) options.max_tokens = 12 + data[1] / 2 + data[0];
-    const pmtok::Vocabulary vocab = pmtok::Vocabulary::reference(bins);
+    const pmtok::Scheme scheme = (data[0] >> 4) & 1 ? pmtok::Scheme::compact : pmtok::Scheme::vertexregen;
+    const pmtok::Vocabulary vocab = pmtok::Vocabulary::for_scheme(scheme, bins);
     pmtok::Decoder d(vocab, options);
     std::vector<uint64_t> mask((vocab.size() + 63) / 64);
-    for (size_t i = 2; i < size && d.phase() != pmtok::Decoder::Phase::done; ++i) {
+    const size_t step = scheme == pmtok::Scheme::compact ? 2 : 1;
+    for (size_t i = 2; i + step <= size && d.phase() != pmtok::Decoder::Phase::done; i += step) {
         d.allowed(mask.data());
         bool any = false;
         for (size_t t = 0; t < vocab.size(); ++t) {
@@ -28,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             PMTOK_FUZZ_ASSERT(d.accepts(pmtok::Token(t)) == in_mask, "accepts() and the mask disagree");
         }
         PMTOK_FUZZ_ASSERT(any, "the mask emptied before <eos>");
-        const pmtok::Token t = pmtok::Token(data[i] % vocab.size());
+        const uint32_t id = step == 2 ? uint32_t(data[i]) | uint32_t(data[i + 1]) << 8 : data[i];
+        const pmtok::Token t = pmtok::Token(id % vocab.size());
         const size_t before = d.position();
         const bool ok = d.feed(t).ok();
         PMTOK_FUZZ_ASSERT(ok == bool((mask[t >> 6] >> (t & 63)) & 1), "feed() and the mask disagree");
