@@ -1,0 +1,335 @@
+// The compact split phase (docs/format.md, "The compact scheme"): s as a vertex number, l and r as
+// one number (their places in s's canonical ring, <nil> included), t as one offset token from the
+// anchor, a block token and an offset within the block, or, beyond the blocks' reach, 3 coordinates. Numbers are digit tokens: high* low, no
+// leading zero. Every number below its bound is valid, so a number's check is a range check.
+#include <algorithm>
+#include <array>
+
+#include "decoder/mask_bits.hpp"
+#include "decoder/split_phase.hpp"
+#include "tokens/compact_layout.hpp"
+
+namespace pmtok {
+namespace {
+
+constexpr uint32_t kNil = ReplayMesh::kNil;
+
+class CompactSplits final : public SplitPhase {
+public:
+    CompactSplits(const Vocabulary& vocab, const QuantizedMesh& base, GridOccupancy occupancy)
+        : SplitPhase(vocab, base, std::move(occupancy)) {
+        if (vocab.bins <= kDenseBins) {
+            row_words_ = (vocab.bins + 63) / 64;
+            dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_, 0);
+            for (const GridPoint& p : mesh_.positions()) occupy(p);
+        }
+    }
+
+    DecodeError check(Token t) const override {
+        if (field_ == Field::t) return check_t(t);
+        if (!vocab_.is_low(t) && !vocab_.is_high(t)) return DecodeError::unexpected_token;
+        if (field_ == Field::lr) return number_ok(t, pairs_) ? DecodeError::none : DecodeError::lr_not_pair;
+        if (digits_ == 0 && grid_full()) return DecodeError::grid_full;
+        return number_ok(t, mesh_.positions().size()) ? DecodeError::none : DecodeError::s_not_vertex;
+    }
+
+    void advance(Token t) override {
+        if (field_ == Field::t) return advance_t(t);
+        if (vocab_.is_high(t)) {
+            value_ = value_ * vocab_.digit_base + (t - vocab_.high_offset);
+            ++digits_;
+            return;
+        }
+        const uint64_t v = value_ * vocab_.digit_base + (t - vocab_.low_offset);
+        value_ = 0, digits_ = 0;
+        if (field_ == Field::s) {
+            s_ = uint32_t(v);
+            compact::canonical_ring(mesh_, s_, ring_, ring_boundary_);
+            pairs_ = compact::pair_count(ring_.size(), ring_boundary_);
+            field_ = Field::lr;
+            return;
+        }
+        size_t a = 0, b = 0;
+        compact::pair_places(ring_.size(), ring_boundary_, v, a, b);
+        l_ = a < ring_.size() ? ring_[a] : kNil;
+        r_ = b < ring_.size() ? ring_[b] : kNil;
+        const GridPoint* lp = l_ != kNil ? &mesh_.positions()[l_] : nullptr;
+        const GridPoint* rp = r_ != kNil ? &mesh_.positions()[r_] : nullptr;
+        anchor_ = compact::anchor(mesh_.positions()[s_], lp, rp);
+        field_ = Field::t;
+    }
+
+    void fill(uint64_t* mask) const override {
+        switch (field_) {
+            case Field::s:
+                if (digits_ == 0 && grid_full()) return;
+                return allow_number(mask, mesh_.positions().size());
+            case Field::lr: return allow_number(mask, pairs_);
+            case Field::t: return fill_t(mask);
+        }
+    }
+
+    bool at_boundary() const override { return field_ == Field::s && digits_ == 0; }
+
+    size_t max_split_tokens() const override {
+        // s is below the vertex count n and the pair below (n + 1) * n; t takes at most 3 tokens.
+        auto digits = [&](uint64_t n) {
+            size_t k = 1;
+            for (n /= vocab_.digit_base; n > 0; n /= vocab_.digit_base) ++k;
+            return k;
+        };
+        const uint64_t n = mesh_.positions().size();
+        return digits(n) + digits((n + 1) * n) + 3;
+    }
+
+    bool bulk(const std::vector<Token>& tokens, size_t from) override {
+        for (size_t i = from; i < tokens.size(); ++i) {
+            if (tokens[i] == vocab_.eos) return at_boundary() && i + 1 == tokens.size();
+            if (check(tokens[i]) != DecodeError::none) return false;
+            advance(tokens[i]);
+        }
+        return false;
+    }
+
+private:
+    enum class Field { s, lr, t };
+
+    // ---- occupancy as bits -------------------------------------------------------------------
+    // Up to 256 bins the offsets' mask reads a bit per cell: each (x, y) column is a row of words
+    // (at most 2 MiB a decoder); above, it looks the columns up in the occupancy index.
+    static constexpr uint32_t kDenseBins = 256;
+    const uint64_t* row(int32_t x, int32_t y) const { return dense_.data() + (size_t(x) * vocab_.bins + size_t(y)) * row_words_; }
+    void occupy(const GridPoint& p) {
+        if (dense_.empty()) return;
+        uint64_t* r = dense_.data() + (size_t(p[0]) * vocab_.bins + p[1]) * row_words_;
+        r[p[2] >> 6] |= uint64_t(1) << (p[2] & 63);
+    }
+    // Bits z0 .. z0 + n - 1 of a row (n at most 2 * 15 + 1).
+    static uint64_t row_bits(const uint64_t* r, int32_t z0, int32_t n) {
+        const int32_t w = z0 >> 6, off = z0 & 63;
+        uint64_t v = r[w] >> off;
+        if (off + n > 64) v |= r[w + 1] << (64 - off);
+        return v & ((uint64_t(1) << n) - 1);
+    }
+    static void or_bits(uint64_t* mask, size_t at, uint64_t bits) {
+        const size_t w = at >> 6, off = at & 63;
+        mask[w] |= bits << off;
+        if (off && (bits >> (64 - off))) mask[w + 1] |= bits >> (64 - off);
+    }
+
+    // ---- numbers -----------------------------------------------------------------------------
+    // Whether digit token t extends the number read so far towards some value below n. A high digit
+    // needs a value with at least one more digit, the least of which is its prefix q times the base.
+    bool number_ok(Token t, uint64_t n) const {
+        const uint64_t base = vocab_.digit_base;
+        if (vocab_.is_low(t)) return value_ * base + (t - vocab_.low_offset) < n;
+        const uint64_t h = t - vocab_.high_offset;
+        if (digits_ == 0 && h == 0) return false;  // no leading zero: one spelling per number
+        return (value_ * base + h) * base < n;
+    }
+
+    void allow_number(uint64_t* mask, uint64_t n) const {
+        const uint64_t base = vocab_.digit_base, first = value_ * base;  // the low digits give first + d
+        if (n > first) allow_range(mask, vocab_.low_offset, vocab_.low_offset + std::min(base, n - first));
+        if (n == 0) return;
+        const uint64_t q_max = (n - 1) / base, h_min = digits_ == 0 ? 1 : 0;  // prefixes q with q * base < n
+        if (q_max < first + h_min) return;
+        allow_range(mask, vocab_.high_offset + h_min, vocab_.high_offset + std::min(base - 1, q_max - first) + 1);
+    }
+
+    // ---- t -----------------------------------------------------------------------------------
+    // t is an offset from the anchor within `fine` cells per axis, or from the centre of a block
+    // (anchor + side * c), or an escape to coordinates beyond `reach` cells of the anchor.
+    using Centre = std::array<int32_t, 3>;
+    struct Box {  // cells within a radius of a centre, clipped to the grid
+        int32_t lo[3], hi[3];
+        bool empty() const { return lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]; }
+        int32_t span(int a) const { return hi[a] - lo[a] + 1; }
+        bool has(int a, int32_t c) const { return c >= lo[a] && c <= hi[a]; }
+    };
+    Box box(const Centre& c, int32_t radius) const {
+        Box b;
+        for (int a = 0; a < 3; ++a)
+            b.lo[a] = std::max(0, c[a] - radius), b.hi[a] = std::min(int32_t(vocab_.bins) - 1, c[a] + radius);
+        return b;
+    }
+    int32_t side() const { return int32_t(2 * vocab_.delta_radius + 1); }
+    int32_t fine() const { return int32_t(vocab_.delta_radius); }
+    int32_t reach() const { return fine() + side() * int32_t(vocab_.coarse_radius); }
+    Centre anchor() const { return {anchor_[0], anchor_[1], anchor_[2]}; }
+    Centre block_centre(Token t) const {
+        const compact::GridOffset c = compact::coarse_of(vocab_, t - vocab_.coarse_offset);
+        return {anchor_[0] + side() * c[0], anchor_[1] + side() * c[1], anchor_[2] + side() * c[2]};
+    }
+    uint32_t column_in(const Box& b, uint16_t x, uint16_t y) const {  // occupied cells of column (x, y) in b's z range
+        uint32_t k = 0;
+        for (uint16_t z : occupancy_.column(x, y)) k += b.has(2, z);
+        return k;
+    }
+
+    // A free cell out of reach exists in plane x / column (x, y): the escape may go on.
+    bool escape_x_ok(uint16_t x) const {
+        const Box b = box(anchor(), reach());
+        const uint64_t cells = uint64_t(vocab_.bins) * vocab_.bins, taken = occupancy_.in_plane(x);
+        const uint64_t in_box = b.has(0, x) ? uint64_t(b.span(1)) * b.span(2) : 0;
+        if (taken + in_box < cells) return true;
+        uint64_t taken_in_box = 0;
+        if (in_box)
+            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) taken_in_box += column_in(b, x, uint16_t(y));
+        return cells - in_box > taken - taken_in_box;
+    }
+    bool escape_y_ok(uint16_t x, uint16_t y) const {
+        const Box b = box(anchor(), reach());
+        const uint64_t taken = occupancy_.in_column(x, y), in_box = b.has(0, x) && b.has(1, y) ? uint64_t(b.span(2)) : 0;
+        if (taken + in_box < vocab_.bins) return true;
+        return vocab_.bins - in_box > taken - (in_box ? column_in(b, x, y) : 0);
+    }
+    // Some cell within `fine` of c is on the grid and free: the block's token may be followed by an offset.
+    bool block_has_free(const Centre& c) const {
+        const Box b = box(c, fine());
+        if (b.empty()) return false;
+        const int32_t n = b.span(2);
+        for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x)
+            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) {
+                if (!dense_.empty() ? (~row_bits(row(x, y), b.lo[2], n) & ((uint64_t(1) << n) - 1)) != 0
+                                    : column_in(b, uint16_t(x), uint16_t(y)) < uint32_t(n))
+                    return true;
+            }
+        return false;
+    }
+
+    DecodeError check_t(Token t) const {
+        if (!coarse_ && tk_ == 0 && vocab_.is_coarse(t)) {
+            const Centre c = block_centre(t);
+            if (box(c, fine()).empty()) return DecodeError::t_off_grid;
+            return block_has_free(c) ? DecodeError::none : DecodeError::t_occupied;
+        }
+        if (tk_ == 0 && vocab_.is_delta(t)) {
+            const Centre centre = coarse_ ? centre_ : anchor();
+            const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
+            GridPoint p;
+            for (int a = 0; a < 3; ++a) {
+                const int32_t c = centre[a] + d[a];
+                if (c < 0 || c >= int32_t(vocab_.bins)) return DecodeError::t_off_grid;
+                p[a] = uint16_t(c);
+            }
+            return mesh_.find(p) == kNil ? DecodeError::none : DecodeError::t_occupied;
+        }
+        if (coarse_ || !vocab_.is_coord(t)) return DecodeError::unexpected_token;
+        const uint16_t c = vocab_.value(t);
+        switch (tk_) {
+            case 0: return escape_x_ok(c) ? DecodeError::none : DecodeError::t_occupied;
+            case 1: return escape_y_ok(pending_[0], c) ? DecodeError::none : DecodeError::t_occupied;
+            default: {
+                const Box b = box(anchor(), reach());
+                if (b.has(0, pending_[0]) && b.has(1, pending_[1]) && b.has(2, c)) return DecodeError::escape_in_reach;
+                return mesh_.find({pending_[0], pending_[1], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
+            }
+        }
+    }
+
+    void advance_t(Token t) {
+        GridPoint p;
+        if (vocab_.is_coarse(t)) {
+            centre_ = block_centre(t);
+            coarse_ = true;
+            return;
+        }
+        if (vocab_.is_delta(t)) {
+            const Centre centre = coarse_ ? centre_ : anchor();
+            const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
+            for (int a = 0; a < 3; ++a) p[a] = uint16_t(centre[a] + d[a]);
+        } else if (tk_ < 2) {
+            pending_[tk_++] = vocab_.value(t);
+            return;
+        } else {
+            p = {pending_[0], pending_[1], vocab_.value(t)};
+        }
+        SplitPhase::apply(s_, l_, r_, p);
+        occupy(p);
+        field_ = Field::s;
+        tk_ = 0;
+        coarse_ = false;
+        s_ = l_ = r_ = kNil;
+    }
+
+    // The offset token of d, which has one (within the radius).
+    Token delta_token(int32_t dx, int32_t dy, int32_t dz) const {
+        return Token(vocab_.delta_offset + compact::delta_index(vocab_, {dx, dy, dz}));
+    }
+
+    // The offset tokens from `centre` whose cells are on the grid and free.
+    void allow_offsets(uint64_t* mask, const Centre& centre) const {
+        const Box b = box(centre, fine());
+        if (b.empty()) return;
+        const int32_t n = b.span(2);
+        for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x)
+            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) {
+                const int32_t dx = x - centre[0], dy = y - centre[1];
+                const Token first = delta_token(dx, dy, b.lo[2] - centre[2]);  // the row's tokens are consecutive
+                if (!dense_.empty()) {
+                    or_bits(mask, first, ~row_bits(row(x, y), b.lo[2], n) & ((uint64_t(1) << n) - 1));
+                    continue;
+                }
+                allow_range(mask, first, size_t(first) + size_t(n));
+                for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
+                    if (b.has(2, z)) forbid(mask, delta_token(dx, dy, int32_t(z) - centre[2]));
+            }
+    }
+
+    void fill_t(uint64_t* mask) const {
+        if (coarse_) return allow_offsets(mask, centre_);
+        const Box reach_box = box(anchor(), reach());
+        if (tk_ == 0) {
+            allow_offsets(mask, anchor());
+            for (uint32_t i = 0; i < vocab_.coarse_count(); ++i) {
+                const Token t = Token(vocab_.coarse_offset + i);
+                if (block_has_free(block_centre(t))) allow(mask, t);
+            }
+            // Escapes: a plane out of reach has a free cell unless it is full.
+            allow_coords(mask, vocab_);
+            for (uint16_t x : occupancy_.full_xs()) forbid(mask, vocab_.coord(x));
+            for (int32_t x = reach_box.lo[0]; x <= reach_box.hi[0]; ++x)
+                if (!escape_x_ok(uint16_t(x))) forbid(mask, vocab_.coord(uint16_t(x)));
+            return;
+        }
+        if (tk_ == 1) {  // likewise a column out of reach unless it is full
+            const uint16_t x = pending_[0];
+            allow_coords(mask, vocab_);
+            for (uint16_t y : occupancy_.ys(x))
+                if (occupancy_.in_column(x, y) >= vocab_.bins) forbid(mask, vocab_.coord(y));
+            if (reach_box.has(0, x))
+                for (int32_t y = reach_box.lo[1]; y <= reach_box.hi[1]; ++y)
+                    if (!escape_y_ok(x, uint16_t(y))) forbid(mask, vocab_.coord(uint16_t(y)));
+            return;
+        }
+        allow_coords(mask, vocab_);
+        for (uint16_t z : occupancy_.column(pending_[0], pending_[1])) forbid(mask, vocab_.coord(z));
+        if (reach_box.has(0, pending_[0]) && reach_box.has(1, pending_[1]))
+            for (int32_t z = reach_box.lo[2]; z <= reach_box.hi[2]; ++z) forbid(mask, vocab_.coord(uint16_t(z)));
+    }
+
+    Field field_ = Field::s;
+    uint64_t value_ = 0;  // the digits of the number being read, so far
+    int digits_ = 0;      // how many
+    std::vector<uint32_t> ring_;  // s's neighbours from the canonical start
+    bool ring_boundary_ = false;
+    uint64_t pairs_ = 0;          // how many (l, r) numbers s's ring has
+    uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
+    GridPoint anchor_{};
+    bool coarse_ = false;  // a block token was read: the offset within it comes next
+    Centre centre_{};       // that block's centre
+    std::vector<uint64_t> dense_;  // a bit per cell, up to kDenseBins
+    uint32_t row_words_ = 0;
+    uint16_t pending_[2] = {};  // t's escape coordinates so far
+    int tk_ = 0;                // how many
+};
+
+}  // namespace
+
+std::unique_ptr<SplitPhase> make_compact_splits(const Vocabulary& vocab, const QuantizedMesh& base,
+                                                GridOccupancy occupancy) {
+    return std::make_unique<CompactSplits>(vocab, base, std::move(occupancy));
+}
+
+}  // namespace pmtok
