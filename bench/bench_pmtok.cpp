@@ -136,11 +136,17 @@ void stage_serialize(benchmark::State& state, Case* c) {
 template <typename Peer>
 std::vector<Peer>& peers(Derived& d);
 template <>
-std::vector<bench::CgalEdgeCollapse>& peers(Derived& d) { return d.cgal; }
+std::vector<bench::CgalEdgeCollapse>& peers(Derived& d) {
+    return d.cgal;
+}
 template <>
-std::vector<bench::OpenMeshDecimater>& peers(Derived& d) { return d.openmesh; }
+std::vector<bench::OpenMeshDecimater>& peers(Derived& d) {
+    return d.openmesh;
+}
 template <>
-std::vector<bench::MeshoptSimplify>& peers(Derived& d) { return d.meshopt; }
+std::vector<bench::MeshoptSimplify>& peers(Derived& d) {
+    return d.meshopt;
+}
 
 template <typename Peer>
 std::vector<Peer>& built(Case& c) {
@@ -258,15 +264,16 @@ void mask(benchmark::State& state, Case* c, pmtok::Scheme scheme = pmtok::Scheme
     state.counters["bins"] = Counter(double(c->bins()));
     state.counters["tokens"] = Counter(double(c->token_count(scheme)));
     state.counters["vsplits"] = Counter(double(c->vsplits()));
-    state.counters["ns_per_token"] = Counter(double(c->token_count(scheme)) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
+    state.counters["ns_per_token"] =
+        Counter(double(c->token_count(scheme)) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
     state.counters["ns_per_vsplit"] = Counter(double(c->vsplits()) * n * 1e-9, Counter::kIsRate | Counter::kInvert);
 }
 
 // Where the mask's time goes: allowed() timed per call (steady_clock) and summed by what the next
 // token is. Diagnostic only (the clock reads add some ns per call); ns_per_token above is the figure.
 enum Slot { kBase, kS0, kS12, kLR, kT0, kT1, kT2, kEnd, kSlots };
-const char* const kSlotNames[kSlots] = {"ns_M0", "ns_s.x", "ns_s.yz", "ns_l_r", "ns_t.x", "ns_t.y", "ns_t.z",
-                                        "ns_bos_sep_eos"};
+const char* const kSlotNames[kSlots] = {"ns_M0",  "ns_s.x", "ns_s.yz", "ns_l_r",
+                                        "ns_t.x", "ns_t.y", "ns_t.z",  "ns_bos_sep_eos"};
 
 std::vector<uint8_t> slots_of(const std::vector<pmtok::Token>& tokens, const pmtok::Vocabulary& v) {
     std::vector<uint8_t> out(tokens.size(), kEnd);
@@ -390,9 +397,9 @@ int main(int argc, char** argv) {
         for (const auto& c : cases) {
             if (o.smoke && c->size_class() == "1M") continue;
             const bench::CaseSummary& s = c->summary();
-            std::printf("%-12s %-7s %6u %7zu %10zu %10zu %9zu %8zu %8zu\n", c->name().c_str(),
-                        c->size_class().c_str(), c->bins(), c->meshes().size(), s.input_faces, s.faces, s.vertices,
-                        s.vertices_merged, s.faces_dropped);
+            std::printf("%-12s %-7s %6u %7zu %10zu %10zu %9zu %8zu %8zu\n", c->name().c_str(), c->size_class().c_str(),
+                        c->bins(), c->meshes().size(), s.input_faces, s.faces, s.vertices, s.vertices_merged,
+                        s.faces_dropped);
             c->release();
         }
         return 0;

@@ -29,8 +29,9 @@ const std::vector<pmtok::QuantizedMesh>& Case::meshes() {
         if (!p.accepted()) {
             ++summary_.rejected;
             ++summary_.rejections[pmtok::to_string(p.rejection)];
-            if (inputs.size() == 1) std::fprintf(stderr, "[case %s] rejected: %s: %s\n", name_.c_str(),
-                                                 pmtok::to_string(p.rejection), p.detail.c_str());
+            if (inputs.size() == 1)
+                std::fprintf(stderr, "[case %s] rejected: %s: %s\n", name_.c_str(), pmtok::to_string(p.rejection),
+                             p.detail.c_str());
             continue;
         }
         summary_.input_faces += input_faces;
@@ -46,7 +47,8 @@ const std::vector<pmtok::QuantizedMesh>& Case::meshes() {
                  name_.c_str(), bins_, summary_.inputs, summary_.unreadable, summary_.rejected, meshes_.size(),
                  summary_.input_faces, summary_.faces, summary_.vertices, summary_.vertices_merged,
                  summary_.faces_dropped);
-    for (const auto& [why, n] : summary_.rejections) std::fprintf(stderr, "[case %s]   rejected %s: %zu\n", name_.c_str(), why.c_str(), n);
+    for (const auto& [why, n] : summary_.rejections)
+        std::fprintf(stderr, "[case %s]   rejected %s: %zu\n", name_.c_str(), why.c_str(), n);
     return meshes_;
 }
 

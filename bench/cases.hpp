@@ -17,14 +17,14 @@
 namespace bench {
 
 struct CaseSummary {
-    size_t inputs = 0;            // meshes offered (files read / generated)
-    size_t unreadable = 0;        // files that could not be read
-    size_t rejected = 0;          // meshes prepare() rejected
-    size_t input_faces = 0;       // faces before prepare, over the accepted meshes
-    size_t faces = 0;             // faces after prepare, over the accepted meshes
+    size_t inputs = 0;       // meshes offered (files read / generated)
+    size_t unreadable = 0;   // files that could not be read
+    size_t rejected = 0;     // meshes prepare() rejected
+    size_t input_faces = 0;  // faces before prepare, over the accepted meshes
+    size_t faces = 0;        // faces after prepare, over the accepted meshes
     size_t vertices = 0;
-    size_t vertices_merged = 0;   // merged by quantization, over the accepted meshes
-    size_t faces_dropped = 0;     // degenerate + duplicate + opposite faces, over the accepted meshes
+    size_t vertices_merged = 0;                // merged by quantization, over the accepted meshes
+    size_t faces_dropped = 0;                  // degenerate + duplicate + opposite faces, over the accepted meshes
     std::map<std::string, size_t> rejections;  // reason -> meshes
 };
 
@@ -50,7 +50,7 @@ public:
 
     // Fast-engine token sequences of meshes(), one per mesh (encoded on first call), in a scheme.
     const std::vector<std::vector<pmtok::Token>>& tokens(pmtok::Scheme scheme = pmtok::Scheme::vertexregen);
-    size_t vsplits();      // over all sequences
+    size_t vsplits();                                                       // over all sequences
     size_t token_count(pmtok::Scheme scheme = pmtok::Scheme::vertexregen);  // over all sequences
 
     void release();  // drops the cached meshes and sequences
@@ -68,8 +68,8 @@ private:
 };
 
 struct CaseOptions {
-    std::string data_dir;     // holds bunny.obj, teapot.obj
-    std::string corpus_dir;   // holds manifest.csv
+    std::string data_dir;    // holds bunny.obj, teapot.obj
+    std::string corpus_dir;  // holds manifest.csv
     size_t corpus_min_faces = 200, corpus_max_faces = 5000;
     uint32_t generated_bins = 4096;
     uint32_t sample_bins = 128;

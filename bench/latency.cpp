@@ -37,9 +37,8 @@ void memory_latency(benchmark::State& state, size_t bytes) {
         benchmark::DoNotOptimize(at);
     }
     state.counters["bytes"] = benchmark::Counter(double(bytes));
-    state.counters["ns_per_load"] =
-        benchmark::Counter(double(kLoads) * double(state.iterations()) * 1e-9,
-                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["ns_per_load"] = benchmark::Counter(double(kLoads) * double(state.iterations()) * 1e-9,
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace
@@ -47,8 +46,8 @@ void memory_latency(benchmark::State& state, size_t bytes) {
 void register_memory_latency(bool smoke) {
     for (const size_t kib : {size_t(32), size_t(1) << 10, size_t(16) << 10, size_t(256) << 10}) {
         if (smoke && kib > (size_t(16) << 10)) continue;
-        const std::string name = "memory_latency/" + (kib < 1024 ? std::to_string(kib) + "KiB"
-                                                                  : std::to_string(kib >> 10) + "MiB");
+        const std::string name =
+            "memory_latency/" + (kib < 1024 ? std::to_string(kib) + "KiB" : std::to_string(kib >> 10) + "MiB");
         benchmark::RegisterBenchmark(name.c_str(), [kib](benchmark::State& s) { memory_latency(s, kib << 10); })
             ->Unit(benchmark::kMillisecond)
             ->Iterations(smoke ? 1 : 3);

@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
         else if (a.rfind("--engine=", 0) == 0) engine_name = a.substr(9);
         else if (a.rfind("--bins=", 0) == 0) bins = uint32_t(std::stoul(a.substr(7)));
         else {
-            std::fprintf(stderr, "usage: %s [--mesh=ico8|torus1M|ico6|torus100k|torus1k] [--engine=fast|cgal] [--bins=N]\n",
+            std::fprintf(stderr,
+                         "usage: %s [--mesh=ico8|torus1M|ico6|torus100k|torus1k] [--engine=fast|cgal] [--bins=N]\n",
                          argv[0]);
             return 2;
         }
@@ -149,8 +150,8 @@ int main(int argc, char** argv) {
     const pmtok::QuantizedMesh mesh = std::move(prepared.mesh);
     prepared = pmtok::Prepared{};
     const double faces = double(mesh.faces.size());
-    const long long input_bytes = LL(mesh.positions.capacity() * sizeof(pmtok::GridPoint) +
-                                            mesh.faces.capacity() * sizeof(pmtok::Triangle));
+    const long long input_bytes =
+        LL(mesh.positions.capacity() * sizeof(pmtok::GridPoint) + mesh.faces.capacity() * sizeof(pmtok::Triangle));
 
     malloc_trim(0);
     const long long rss_before_kb = status_kb("VmRSS:");
@@ -187,8 +188,7 @@ int main(int argc, char** argv) {
         std::printf("rss_peak        %lld bytes = %.1f B/face (VmHWM %lld kB - VmRSS before %lld kB)\n",
                     (hwm_kb - rss_before_kb) * 1024, double(hwm_kb - rss_before_kb) * 1024 / faces, hwm_kb,
                     rss_before_kb);
-    else
-        std::printf("rss_peak        n/a (cannot reset VmHWM)\n");
+    else std::printf("rss_peak        n/a (cannot reset VmHWM)\n");
     std::printf("prepare_peak    %lld bytes = %.1f B/face (prepare() from the soup, for reference)\n", prepare_peak,
                 double(prepare_peak) / faces);
     return 0;

@@ -64,18 +64,23 @@ CgalEdgeCollapse::PeerCollapse(const pmtok::QuantizedMesh& mesh) : impl_(std::ma
             throw std::runtime_error("CGAL Surface_mesh refused a face");
 }
 template <>
-void CgalEdgeCollapse::reset() { impl_->work = impl_->pristine; }
+void CgalEdgeCollapse::reset() {
+    impl_->work = impl_->pristine;
+}
 
 template <>
 size_t CgalEdgeCollapse::run() {
     CgalMesh& sm = impl_->work;
     GhPolicies gh(sm);  // attaches its quadric property to the working copy; filled by edge_collapse
     const LowerCostEndpoint placement{&gh};
-    return size_t(SMS::edge_collapse(sm, Exhaust{}, CGAL::parameters::get_cost(gh.get_cost()).get_placement(placement)));
+    return size_t(
+        SMS::edge_collapse(sm, Exhaust{}, CGAL::parameters::get_cost(gh.get_cost()).get_placement(placement)));
 }
 
 template <>
-size_t CgalEdgeCollapse::faces() const { return impl_->work.number_of_faces(); }
+size_t CgalEdgeCollapse::faces() const {
+    return impl_->work.number_of_faces();
+}
 
 // ---- OpenMesh -----------------------------------------------------------------------------------
 
@@ -102,8 +107,7 @@ OpenMeshDecimater::PeerCollapse(const pmtok::QuantizedMesh& mesh) : impl_(std::m
     vh.reserve(mesh.positions.size());
     for (const pmtok::GridPoint& p : mesh.positions) vh.push_back(m.add_vertex(OmMesh::Point(p[0], p[1], p[2])));
     for (const pmtok::Triangle& f : mesh.faces)
-        if (!m.add_face(vh[f[0]], vh[f[1]], vh[f[2]]).is_valid())
-            throw std::runtime_error("OpenMesh refused a face");
+        if (!m.add_face(vh[f[0]], vh[f[1]], vh[f[2]]).is_valid()) throw std::runtime_error("OpenMesh refused a face");
 }
 template <>
 void OpenMeshDecimater::reset() {

@@ -9,8 +9,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size < 1) return 0;
-    static const pmtok::MeshFormat formats[] = {pmtok::MeshFormat::obj, pmtok::MeshFormat::ply, pmtok::MeshFormat::off,
-                                                pmtok::MeshFormat::stl, pmtok::MeshFormat::gltf, pmtok::MeshFormat::glb};
+    static const pmtok::MeshFormat formats[] = {pmtok::MeshFormat::obj,  pmtok::MeshFormat::ply,
+                                                pmtok::MeshFormat::off,  pmtok::MeshFormat::stl,
+                                                pmtok::MeshFormat::gltf, pmtok::MeshFormat::glb};
     const pmtok::MeshFormat format = formats[data[0] % 6];
     try {
         const pmtok::Mesh m =

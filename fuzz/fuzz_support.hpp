@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define PMTOK_FUZZ_ASSERT(cond, what)                                        \
-    do {                                                                     \
-        if (!(cond)) {                                                       \
+#define PMTOK_FUZZ_ASSERT(cond, what)                                       \
+    do {                                                                    \
+        if (!(cond)) {                                                      \
             std::fprintf(stderr, "pmtok fuzz: broken promise: %s\n", what); \
-            std::abort();                                                    \
-        }                                                                    \
+            std::abort();                                                   \
+        }                                                                   \
     } while (0)

@@ -70,8 +70,8 @@ TEST(Budget, AFaceTouchingTheBaseAtALoneVertexIsRefused) {
     EXPECT_EQ(check_oriented_manifold(d.mesh()), Rejection::none);
     // Without a budget the same face is accepted (and M0 would be a bow-tie at <sep>).
     Decoder free(vocab);
-    for (Token t : std::vector<Token>{bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(0),
-                                      c(5), c(5), c(5), c(6), c(6), c(6)})
+    for (Token t : std::vector<Token>{bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(0), c(5),
+                                      c(5), c(5), c(6), c(6), c(6)})
         ASSERT_TRUE(free.feed(t).ok());
     EXPECT_EQ(free.feed(sep).error, DecodeError::invalid_base_mesh);
 }
@@ -92,8 +92,8 @@ TEST(Budget, RandomWalksAlwaysEndWithinTheBudget) {
                     std::vector<Token> choices;
                     for (Token t = 0; t < vocab.size(); ++t)
                         if (bit(mask, t)) choices.push_back(t);
-                    ASSERT_FALSE(choices.empty()) << "stalled after " << prefix.size() << " tokens, bins " << bins
-                                                  << ", budget " << max_tokens;
+                    ASSERT_FALSE(choices.empty())
+                        << "stalled after " << prefix.size() << " tokens, bins " << bins << ", budget " << max_tokens;
                     if (prefix.size() % 13 == 0) expect_mask_exact(d, prefix, max_tokens, prefix.size() % 39 == 0);
                     // Rarely choose to stop, so that walks use their budget.
                     Token t = choices[rng() % choices.size()];

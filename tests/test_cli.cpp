@@ -127,13 +127,19 @@ TEST(Cli, VersionAndHelp) {
 
 TEST(Cli, UsageErrorsExitOne) {
     TempDir dir;
-    const std::vector<std::string> cases = {"", "frob", "encode", "encode " + quote(kBunny) + " --bins 1",
-                                   "encode " + quote(kBunny) + " --bins 65532",
-                                   "encode " + quote(kBunny) + " --bins many",
-                                   "encode " + quote(kBunny) + " --engine slow",
-                                   "encode " + quote(kBunny) + " --format csv", "roundtrip " + quote(kBunny) + " --jobs 0",
-                                   "decode t.json -o x.obj --splits 1 --faces 2", "decode t.json -o x.xyz",
-                                   "lod " + quote(kBunny) + " -o out --levels 0", "info --no-such-option a.obj"};
+    const std::vector<std::string> cases = {"",
+                                            "frob",
+                                            "encode",
+                                            "encode " + quote(kBunny) + " --bins 1",
+                                            "encode " + quote(kBunny) + " --bins 65532",
+                                            "encode " + quote(kBunny) + " --bins many",
+                                            "encode " + quote(kBunny) + " --engine slow",
+                                            "encode " + quote(kBunny) + " --format csv",
+                                            "roundtrip " + quote(kBunny) + " --jobs 0",
+                                            "decode t.json -o x.obj --splits 1 --faces 2",
+                                            "decode t.json -o x.xyz",
+                                            "lod " + quote(kBunny) + " -o out --levels 0",
+                                            "info --no-such-option a.obj"};
     for (const std::string& args : cases) {
         const CliRun r = pmtok_run(dir, args);
         EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
@@ -542,7 +548,8 @@ TEST(Cli, ReferenceEngineInEveryCommand) {
     EXPECT_EQ(parse_json(slurp(dir.file("out/run.json")))["engine"], "reference");
     r = pmtok_run(dir, "encode " + quote(kData + "/teapot.obj") + " --engine reference -o teapot.json");
     EXPECT_EQ(r.code, 3) << r.err;  // the reference rejects it too
-    for (const std::string& command : {"encode " + quote(kBunny) + " -o r.json", "dataset " + quote(kBunny) + " -o rd"}) {
+    for (const std::string& command :
+         {"encode " + quote(kBunny) + " -o r.json", "dataset " + quote(kBunny) + " -o rd"}) {
         r = pmtok_run(dir, command + " --engine reference --repair");  // the reference cleans its own way
         EXPECT_EQ(r.code, 1) << command << "\n" << r.err;
         EXPECT_NE(r.err.find("--engine reference"), std::string::npos) << r.err;

@@ -73,7 +73,8 @@ TEST(CompactVocabulary, LayoutAndJson) {
     EXPECT_EQ(old, Vocabulary::reference(128));
     std::string future = kVocab.to_json();
     future.replace(future.find("compact"), 7, "sparse9");
-    pmtok::testing::expect_error([&] { Vocabulary::from_json(future); }, ErrorKind::parse, "unknown token scheme 'sparse9'");
+    pmtok::testing::expect_error([&] { Vocabulary::from_json(future); }, ErrorKind::parse,
+                                 "unknown token scheme 'sparse9'");
     EXPECT_EQ(scheme_from_string("compact"), Scheme::compact);
     EXPECT_THROW(scheme_from_string("Compact"), Error);
     EXPECT_THROW(Vocabulary::compact(65000), Error);  // the ids would not fit 16 bits
@@ -88,6 +89,7 @@ TEST(CompactGolden, TetrahedronWithOneInteriorSplit) {
     // rounded up: (5, 0, 5); t = (3, 3, 3) is offset (-2, 3, -2), within reach.
     const QuantizedMesh base{128, {A, B, C, D}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
     const ProgressiveMesh pm{base, {VSplit{A, B, D, T, true, true}}};
+    // clang-format off
     const std::vector<Token> expected = {
         bos,
         c(0), c(0), c(0),   c(0), c(0), c(10),  c(0), c(10), c(0),   // A D C
@@ -97,6 +99,7 @@ TEST(CompactGolden, TetrahedronWithOneInteriorSplit) {
         sep,
         low(0), low(3), delta(-2, 3, -2),  // s, (l, r), t
         eos};
+    // clang-format on
     SequenceStats st;
     EXPECT_EQ(serialize(pm, kVocab, 0, &st), expected);
     EXPECT_EQ(st.scheme, Scheme::compact);
@@ -117,13 +120,14 @@ TEST(CompactGolden, TriangleWithABoundarySplitAndAnEscape) {
     const GridPoint far{60, 60, 60};
     const QuantizedMesh base{128, {A, B, C}, {{0, 1, 2}}};
     const ProgressiveMesh pm{base, {VSplit{A, {}, B, far, false, true}}};
-    const std::vector<Token> expected = {bos, c(0), c(0), c(0), c(10), c(0), c(0), c(0), c(10), c(0), sep,
-                                         low(0), low(5), c(60), c(60), c(60), eos};
+    const std::vector<Token> expected = {bos,  c(0), c(0),   c(0),   c(10), c(0),  c(0),  c(0), c(10),
+                                         c(0), sep,  low(0), low(5), c(60), c(60), c(60), eos};
     SequenceStats st;
     EXPECT_EQ(serialize(pm, kVocab, 0, &st), expected);
     EXPECT_EQ(st.boundary_vsplits, 1u);
     EXPECT_EQ(st.escapes, 1u);
-    EXPECT_TRUE(same_mesh(decode_level(expected, kVocab, 1), QuantizedMesh{128, {A, B, C, far}, {{0, 1, 2}, {0, 3, 1}}}));
+    EXPECT_TRUE(
+        same_mesh(decode_level(expected, kVocab, 1), QuantizedMesh{128, {A, B, C, far}, {{0, 1, 2}, {0, 3, 1}}}));
 }
 
 TEST(CompactGolden, ABlockThenAnOffsetWithinIt) {
@@ -288,24 +292,28 @@ TEST(CompactMalformed, RejectedWithReasonAndPosition) {
     const QuantizedMesh base{128, {a, b, c2, d}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
     const std::vector<Token> good = serialize(ProgressiveMesh{base, {VSplit{a, b, d, {1, 1, 1}, true, true}}}, kVocab);
     ASSERT_EQ(good[37], sep);
-    ASSERT_EQ(std::vector<Token>(good.begin() + 38, good.end()), (std::vector<Token>{low(0), low(3), delta(0, 1, 0), eos}));
+    ASSERT_EQ(std::vector<Token>(good.begin() + 38, good.end()),
+              (std::vector<Token>{low(0), low(3), delta(0, 1, 0), eos}));
     auto with = [&](size_t at, std::vector<Token> replacement) {
         std::vector<Token> t(good.begin(), good.begin() + long(at));
         t.insert(t.end(), replacement.begin(), replacement.end());
         return t;
     };
-    fails_with(with(38, {low(4)}), "token 38 (id 138): s_not_vertex");   // 4 vertices: 0..3
-    fails_with(with(38, {high(0)}), "token 38 (id 390): s_not_vertex");  // a leading zero
-    fails_with(with(38, {high(1)}), "token 38 (id 391): s_not_vertex");  // 256 and up
-    fails_with(with(39, {low(6)}), "token 39 (id 140): lr_not_pair");     // a wrong ring index: 3 places, 6 pairs
+    fails_with(with(38, {low(4)}), "token 38 (id 138): s_not_vertex");      // 4 vertices: 0..3
+    fails_with(with(38, {high(0)}), "token 38 (id 390): s_not_vertex");     // a leading zero
+    fails_with(with(38, {high(1)}), "token 38 (id 391): s_not_vertex");     // 256 and up
+    fails_with(with(39, {low(6)}), "token 39 (id 140): lr_not_pair");       // a wrong ring index: 3 places, 6 pairs
     fails_with(with(39, {Token(4)}), "token 39 (id 4): unexpected_token");  // <nil> is a place, not a token
     fails_with(with(39, {eos}), "token 39 (id 2): eos_mid_split");
-    fails_with(with(40, {delta(-1, 0, -1)}), "token 40 (id " + std::to_string(delta(-1, 0, -1)) + "): t_occupied");  // A
-    fails_with(with(40, {delta(-1, 2, -1)}), "token 40 (id " + std::to_string(delta(-1, 2, -1)) + "): t_occupied");  // C
+    fails_with(with(40, {delta(-1, 0, -1)}),
+               "token 40 (id " + std::to_string(delta(-1, 0, -1)) + "): t_occupied");  // A
+    fails_with(with(40, {delta(-1, 2, -1)}),
+               "token 40 (id " + std::to_string(delta(-1, 2, -1)) + "): t_occupied");  // C
     fails_with(with(40, {delta(-2, 0, 0)}), "token 40 (id " + std::to_string(delta(-2, 0, 0)) + "): t_off_grid");
     fails_with(with(40, {c(1), c(1), c(1)}), "token 42 (id 7): escape_in_reach");  // an offset token reaches it
     fails_with(with(40, {low(0)}), "token 40 (id 134): unexpected_token");
-    fails_with(with(40, {block(-1, 0, 0)}), "token 40 (id " + std::to_string(block(-1, 0, 0)) + "): t_off_grid");  // x -12..-4
+    fails_with(with(40, {block(-1, 0, 0)}),
+               "token 40 (id " + std::to_string(block(-1, 0, 0)) + "): t_off_grid");    // x -12..-4
     fails_with(with(40, {block(1, 0, 0), c(0)}), "token 41 (id 6): unexpected_token");  // a block wants an offset
     fails_with(with(40, {block(1, 0, 0), block(1, 0, 0)}), "token 41");
     std::vector<Token> after = good;

@@ -32,7 +32,7 @@ std::vector<std::string> corpus_files() {
 struct EngineTotals {
     size_t accepted = 0, exact = 0, faces = 0, base_faces = 0, vsplits = 0, boundary = 0, tokens = 0;
     size_t spheres = 0, spheres_above_tetrahedron = 0;  // closed genus-0 components of M0
-    size_t disks = 0, disks_above_triangle = 0;           // open components with one boundary loop
+    size_t disks = 0, disks_above_triangle = 0;         // open components with one boundary loop
     double seconds = 0;
 };
 
@@ -192,9 +192,9 @@ TEST(Corpus, CutRepairKeepsMeshesWholeAndTheyRoundTrip) {
         }
     }
     std::cout << "corpus: " << read << " read; accepted without repair " << plain << ", with --repair=remove "
-              << plain + by_remove << " (faces removed " << removed_remove << "), with --repair=cut "
-              << plain + by_cut << " (" << cut_lossless << " of " << by_cut << " repaired lose no face; faces removed "
-              << removed_cut << ")\n";
+              << plain + by_remove << " (faces removed " << removed_remove << "), with --repair=cut " << plain + by_cut
+              << " (" << cut_lossless << " of " << by_cut << " repaired lose no face; faces removed " << removed_cut
+              << ")\n";
     std::cout << "  cut: " << copies << " vertex copies, " << moved << " moved, " << far
               << " farther than 1 cell, largest displacement " << largest << "\n";
     for (const auto& [reason, n] : still_rejected) std::cout << "  still rejected: " << reason << " " << n << "\n";
@@ -249,8 +249,9 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
     for (const auto& [source, t] : by_source)
         std::cout << "  " << source << ": compact " << double(t.tokens) / (9.0 * t.faces) << ", vertexregen "
                   << double(t.vertexregen) / (9.0 * t.faces) << ", escaped t " << double(t.escapes) / t.vsplits
-                  << ", M0 share " << double(t.base_tokens) / t.tokens << ", tokens per vsplit (with <bos> <sep> <eos>) "
-                  << double(t.tokens - t.base_tokens) / t.vsplits << "\n";
+                  << ", M0 share " << double(t.base_tokens) / t.tokens
+                  << ", tokens per vsplit (with <bos> <sep> <eos>) " << double(t.tokens - t.base_tokens) / t.vsplits
+                  << "\n";
     EXPECT_EQ(meshes, 224u);
     EXPECT_EQ(hash, 0xe6f3458f2ef6cec3ull) << "the vertexregen sequences of the dev corpus changed";
     EXPECT_LE(double(by_source["all"].tokens) / (9.0 * by_source["all"].faces), 0.35);

@@ -136,7 +136,8 @@ TEST(CutRepair, TwoConesSharingAnApexSeparate) {
         const uint32_t base = uint32_t(pos.size());
         for (GridPoint g : ring) pos.push_back({g[0], y, g[2]});
         for (uint32_t i = 0; i < 4; ++i)
-            faces.push_back(y == 12 ? Triangle{0, base + (i + 1) % 4, base + i} : Triangle{0, base + i, base + (i + 1) % 4});
+            faces.push_back(y == 12 ? Triangle{0, base + (i + 1) % 4, base + i}
+                                    : Triangle{0, base + i, base + (i + 1) % 4});
     }
     const QuantizedMesh m = on_grid(16, pos, faces);
     EXPECT_EQ(clean(m).rejection, Rejection::non_manifold_vertex);
@@ -165,8 +166,8 @@ TEST(CutRepair, PartsMergedByQuantizationArePairedAsInTheInput) {
     // Two sharp folds from separate parts whose hinges (0.0001 apart) fall into one grid cell. The
     // flattest pairing would join a face of each part; provenance keeps each fold whole.
     Mesh m;
-    m.positions = {{0, 0, 0}, {0, 0, 1}, {1, 0.1, 0.5}, {1, -0.1, 0.5},                 // part A
-                   {0, 0.0001, 0}, {0, 0.0001, 1}, {-1, 0.1, 0.5}, {-1, -0.1, 0.5}};   // part B
+    m.positions = {{0, 0, 0},      {0, 0, 1},      {1, 0.1, 0.5},  {1, -0.1, 0.5},    // part A
+                   {0, 0.0001, 0}, {0, 0.0001, 1}, {-1, 0.1, 0.5}, {-1, -0.1, 0.5}};  // part B
     m.faces = {{0, 1, 2}, {1, 0, 3}, {4, 5, 6}, {5, 4, 7}};
     EXPECT_EQ(prepare(m).rejection, Rejection::non_manifold_edge);
     const Prepared p = prepare(m, cut_repair());

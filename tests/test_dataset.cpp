@@ -60,8 +60,9 @@ protected:
         fs::remove_all(root);
         fs::create_directories(root / "in");
         const std::vector<std::pair<std::string, Mesh>> meshes = {
-            {"a_sphere.obj", gen::icosphere(2)}, {"b_torus.ply", gen::torus(10, 6)}, {"c_grid.off", gen::grid(6)},
-            {"d_fan.stl", gen::open_fan(7)},     {"e_octa.glb", gen::octahedron()}, {"f_moebius.obj", gen::moebius(14)}};
+            {"a_sphere.obj", gen::icosphere(2)}, {"b_torus.ply", gen::torus(10, 6)},
+            {"c_grid.off", gen::grid(6)},        {"d_fan.stl", gen::open_fan(7)},
+            {"e_octa.glb", gen::octahedron()},   {"f_moebius.obj", gen::moebius(14)}};
         for (const auto& [name, mesh] : meshes) {
             write_mesh((root / "in" / name).string(), mesh);
             inputs.push_back((root / "in" / name).string());
@@ -106,10 +107,13 @@ TEST_F(Dataset, ShardsHoldExactlyThePerMeshEncodings) {
         const size_t shard = line["shard"], index = line["index"];
         char name[32];
         std::snprintf(name, sizeof name, "%05zu", shard);
-        const std::vector<uint16_t> tokens = read_npy_u16((root / "out" / ("tokens-" + std::string(name) + ".npy")).string());
-        const std::vector<uint64_t> offsets = read_npy_u64((root / "out" / ("offsets-" + std::string(name) + ".npy")).string());
+        const std::vector<uint16_t> tokens =
+            read_npy_u16((root / "out" / ("tokens-" + std::string(name) + ".npy")).string());
+        const std::vector<uint64_t> offsets =
+            read_npy_u64((root / "out" / ("offsets-" + std::string(name) + ".npy")).string());
         ASSERT_LT(index + 1, offsets.size());
-        const std::vector<Token> stored(tokens.begin() + long(offsets[index]), tokens.begin() + long(offsets[index + 1]));
+        const std::vector<Token> stored(tokens.begin() + long(offsets[index]),
+                                        tokens.begin() + long(offsets[index + 1]));
         EXPECT_EQ(stored, encode_file(inputs[i]).tokens) << inputs[i];
         EXPECT_EQ(line["tokens"], stored.size());
     }
@@ -235,13 +239,13 @@ TEST_F(Dataset, ADamagedRunDescriptionOrManifestPartIsAnIoErrorNotACrash) {
     for (const std::string& damaged : {deep, std::string("{\"pmtok\": ")}) {
         pmtok::testing::spit(run.string(), damaged);
         pmtok::testing::expect_error([&] { build_dataset(inputs, (root / "d").string(), options()); }, ErrorKind::io,
-                              "run.json: unreadable run description");
+                                     "run.json: unreadable run description");
     }
     pmtok::testing::spit(run.string(), run_text);
     for (const std::string& damaged : {deep + "\n", std::string("{\"input\": \n")}) {
         pmtok::testing::spit(part.string(), damaged);
         pmtok::testing::expect_error([&] { build_dataset(inputs, (root / "d").string(), options()); }, ErrorKind::io,
-                              "manifest-00000.jsonl: unreadable manifest part");
+                                     "manifest-00000.jsonl: unreadable manifest part");
     }
 }
 

@@ -816,8 +816,8 @@ TEST(IoGltf, BadFiles) {
     tmp.write("model/buffers/box.bin", bin);
     auto with_uri = [](const std::string& uri) { return box_gltf_json(", \"uri\": \"" + uri + "\""); };
     EXPECT_EQ(pmtok::read_mesh(tmp.write("model/below.gltf", with_uri("buffers/box.bin"))).faces.size(), 12u);
-    for (const std::string& uri : {std::string("../outside.bin"), std::string("buffers/../../outside.bin"),
-                                   tmp.path("outside.bin")})
+    for (const std::string& uri :
+         {std::string("../outside.bin"), std::string("buffers/../../outside.bin"), tmp.path("outside.bin")})
         expect_read_error(ErrorKind::unsupported, tmp.write("model/escape.gltf", with_uri(uri)),
                           "outside the glTF file's directory");
     expect_read_error(ErrorKind::parse, tmp.write("json.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": ["));
@@ -839,15 +839,20 @@ TEST(IoGltf, BadFiles) {
     for (const auto& [count, padding, why] : {Case{8'000'000, 450'000, "more geometry than pmtok reads"},
                                               Case{100'000'000, 4, "count 100000000 is too large"}}) {
         const std::string zeros =
-            "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}], \"nodes\": [{\"mesh\": 0}],"
+            "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}], \"nodes\": [{\"mesh\": "
+            "0}],"
             " \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0}, \"mode\": 5}]}],"
-            " \"accessors\": [{\"componentType\": 5126, \"count\": " + std::to_string(count) + ", \"type\": \"VEC3\"}],"
-            " \"buffers\": [{\"byteLength\": " + std::to_string(padding) + "}]}";
+            " \"accessors\": [{\"componentType\": 5126, \"count\": " +
+            std::to_string(count) +
+            ", \"type\": \"VEC3\"}],"
+            " \"buffers\": [{\"byteLength\": " +
+            std::to_string(padding) + "}]}";
         expect_read_error(ErrorKind::parse, tmp.write("zeros.glb", make_glb(zeros, std::string(padding, '\0'))), why);
     }
     const std::string brackets = "\"" + std::string(1000, '[') + "\"";
-    EXPECT_EQ(pmtok::read_mesh(tmp.write("string.gltf", with_extras(box_gltf_json(data_uri(bin)), brackets))).faces.size(),
-              12u);
+    EXPECT_EQ(
+        pmtok::read_mesh(tmp.write("string.gltf", with_extras(box_gltf_json(data_uri(bin)), brackets))).faces.size(),
+        12u);
 }
 
 TEST(IoGltf, Gltf1IsUnsupported) {

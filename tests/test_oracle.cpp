@@ -35,13 +35,12 @@ void expect_openmesh_agrees(const QuantizedMesh& input, Engine engine) {
     const ProgressiveMesh pm = simplify(input, engine);
     OMesh om;
     std::map<GridPoint, OMesh::VertexHandle> handle;
-    auto add = [&](const GridPoint& p) {
-        return handle[p] = om.add_vertex(OMesh::Point(p[0], p[1], p[2]));
-    };
+    auto add = [&](const GridPoint& p) { return handle[p] = om.add_vertex(OMesh::Point(p[0], p[1], p[2])); };
     for (const GridPoint& p : pm.base.positions) add(p);
     for (const Triangle& f : pm.base.faces)
         ASSERT_TRUE(om.add_face(handle[pm.base.positions[f[0]]], handle[pm.base.positions[f[1]]],
-                                handle[pm.base.positions[f[2]]]).is_valid());
+                                handle[pm.base.positions[f[2]]])
+                        .is_valid());
     LodCursor cursor(pm);
     for (size_t k = 0; k < pm.splits.size(); ++k) {
         const VSplit& v = pm.splits[k];

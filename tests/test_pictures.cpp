@@ -132,7 +132,8 @@ TEST(Strip, PngHoldsTheImage) {
     while (at + 12 <= png.size()) {
         const uint32_t length = be32(png, at);
         const std::string body = png.substr(at + 4, 4 + length);
-        EXPECT_EQ(be32(png, at + 8 + length), uint32_t(crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()))));
+        EXPECT_EQ(be32(png, at + 8 + length),
+                  uint32_t(crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()))));
         last = body.substr(0, 4);
         if (last == "IDAT") {
             std::string out(64, '\0');
@@ -181,7 +182,8 @@ TEST(LodGlb, NodesLinkEveryLevelFinestFirst) {
     }
     // A reader without MSFT_lod sees the scene's node: the finest level.
     EXPECT_EQ(read_mesh(path).faces.size(), faces.back());
-    pmtok::testing::expect_error([&] { write_lod_glb(dir.file("all.obj"), levels); }, ErrorKind::invalid_argument, ".glb");
+    pmtok::testing::expect_error([&] { write_lod_glb(dir.file("all.obj"), levels); }, ErrorKind::invalid_argument,
+                                 ".glb");
     EXPECT_FALSE(fs::exists(dir.file("all.obj")));
 }
 
@@ -250,8 +252,12 @@ std::string unbase64(const std::string& text) {
     uint32_t acc = 0;
     int bits = 0;
     for (char c : text) {
-        int v = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
-              : c == '+' ? 62 : c == '/' ? 63 : -1;
+        int v = c >= 'A' && c <= 'Z'   ? c - 'A'
+                : c >= 'a' && c <= 'z' ? c - 'a' + 26
+                : c >= '0' && c <= '9' ? c - '0' + 52
+                : c == '+'             ? 62
+                : c == '/'             ? 63
+                                       : -1;
         if (v < 0) continue;  // '=' padding
         acc = acc << 6 | uint32_t(v);
         bits += 6;

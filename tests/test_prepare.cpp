@@ -23,7 +23,6 @@ Mesh triangle_soup(const Mesh& m) {  // every face gets its own three vertices
     return out;
 }
 
-
 }  // namespace
 
 TEST(Quantize, CoordinateFormulaAndClamping) {

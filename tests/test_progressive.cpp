@@ -27,7 +27,8 @@ QuantizedMesh prepared(const Mesh& m, uint32_t bins = 128) {
 using I3 = std::array<int64_t, 3>;
 I3 normal(const std::vector<GridPoint>& pos, const Triangle& f) {
     I3 u, v;
-    for (int a = 0; a < 3; ++a) u[a] = int64_t(pos[f[1]][a]) - pos[f[0]][a], v[a] = int64_t(pos[f[2]][a]) - pos[f[0]][a];
+    for (int a = 0; a < 3; ++a)
+        u[a] = int64_t(pos[f[1]][a]) - pos[f[0]][a], v[a] = int64_t(pos[f[2]][a]) - pos[f[0]][a];
     return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
 }
 __int128 dot(const I3& a, const I3& b) { return __int128(a[0]) * b[0] + __int128(a[1]) * b[1] + __int128(a[2]) * b[2]; }
@@ -152,9 +153,7 @@ const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10}, T{3, 3, 3};
 QuantizedMesh triangle_abc() { return {128, {A, B, C}, {{0, 1, 2}}}; }
 QuantizedMesh tetra() { return {128, {A, B, C, D}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}}; }
 
-QuantizedMesh split_once(const QuantizedMesh& base, const VSplit& v) {
-    return reconstruct(ProgressiveMesh{base, {v}});
-}
+QuantizedMesh split_once(const QuantizedMesh& base, const VSplit& v) { return reconstruct(ProgressiveMesh{base, {v}}); }
 }  // namespace
 
 TEST(SplitRule, BoundaryEarWithNilLeft) {
@@ -191,7 +190,8 @@ TEST(SplitRule, InteriorSplitOfATetrahedron) {
     size_t found = 0;
     for (const Triangle& f : expected_new.faces)
         for (const Triangle& g : m.faces) {
-            std::array<GridPoint, 3> a{expected_new.positions[f[0]], expected_new.positions[f[1]], expected_new.positions[f[2]]};
+            std::array<GridPoint, 3> a{expected_new.positions[f[0]], expected_new.positions[f[1]],
+                                       expected_new.positions[f[2]]};
             std::array<GridPoint, 3> b{m.positions[g[0]], m.positions[g[1]], m.positions[g[2]]};
             for (int r = 0; r < 3; ++r) {
                 if (a == b) ++found;

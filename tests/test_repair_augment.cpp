@@ -11,7 +11,6 @@ using namespace pmtok;
 
 namespace {
 
-
 // Repaired meshes must be valid and must round-trip through tokens exactly.
 void expect_usable(const Prepared& p) {
     ASSERT_TRUE(p.accepted()) << to_string(p.rejection) << ": " << p.detail;

@@ -77,8 +77,8 @@ struct CliRun {
 // Runs a shell command in `dir`, capturing stdout and stderr.
 inline CliRun run_in(const TempDir& dir, const std::string& command) {
     const std::string out = dir.file(".stdout"), err = dir.file(".stderr");
-    const std::string cmd =
-        "cd " + quote(dir.path().string()) + " && " + command + " > " + quote(out) + " 2> " + quote(err) + " < /dev/null";
+    const std::string cmd = "cd " + quote(dir.path().string()) + " && " + command + " > " + quote(out) + " 2> " +
+                            quote(err) + " < /dev/null";
     const int status = std::system(cmd.c_str());
     CliRun r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -90,7 +90,9 @@ inline CliRun run_in(const TempDir& dir, const std::string& command) {
 }
 
 // Runs `pmtok ARGS` (args already quoted as needed) in `dir`.
-inline CliRun pmtok_run(const TempDir& dir, const std::string& args) { return run_in(dir, quote(PMTOK_CLI) + " " + args); }
+inline CliRun pmtok_run(const TempDir& dir, const std::string& args) {
+    return run_in(dir, quote(PMTOK_CLI) + " " + args);
+}
 
 #endif
 

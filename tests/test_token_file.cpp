@@ -103,8 +103,9 @@ TEST(TokenFile, JsonRoundTripKeepsEverything) {
     EXPECT_EQ(g.stats.tokens, f.tokens.size());
     // The documented fields are present, derived ones included.
     const std::string text = slurp(path);
-    for (const char* key : {"\"format\": \"pmtok.tokens\"", "\"version\": 1", "\"vocabulary\"", "\"source\"", "\"encoder\"",
-                            "\"stats\"", "\"meshxl_ratio\"", "\"without_halfedge_tokens\"", "\"tokens\": ["})
+    for (const char* key :
+         {"\"format\": \"pmtok.tokens\"", "\"version\": 1", "\"vocabulary\"", "\"source\"", "\"encoder\"", "\"stats\"",
+          "\"meshxl_ratio\"", "\"without_halfedge_tokens\"", "\"tokens\": ["})
         EXPECT_NE(text.find(key), std::string::npos) << key;
 }
 
@@ -125,7 +126,7 @@ TEST(TokenFile, TxtRoundTripUsesCallerBins) {
     ASSERT_FALSE(text.empty());
     EXPECT_EQ(text.back(), '\n');
     EXPECT_EQ(text.find("  "), std::string::npos);  // single spaces
-    EXPECT_EQ(text.find('\n'), text.size() - 1);     // one line
+    EXPECT_EQ(text.find('\n'), text.size() - 1);    // one line
     EXPECT_EQ(text.substr(0, 2), "1 ");
     const TokenFile g = read_token_file(path, 256);
     EXPECT_EQ(g.tokens, f.tokens);
@@ -291,7 +292,8 @@ TEST(TokenFile, MalformedJson) {
     expect_parse_error("{\"tokens\": [1, 2]}", "not a token file");
     expect_parse_error(replaced("\"pmtok.tokens\"", "\"other\""), "not a token file");
     expect_parse_error(replaced("\"version\": 1", "\"version\": 2"), "unsupported token file version 2");
-    expect_parse_error(replaced("\"tokens\": [1, ", "\"tokens\": [1.5, "), "token 0 (1.5) is not a non-negative integer");
+    expect_parse_error(replaced("\"tokens\": [1, ", "\"tokens\": [1.5, "),
+                       "token 0 (1.5) is not a non-negative integer");
     expect_parse_error(replaced("\"tokens\": [1, ", "\"tokens\": [-1, "), "token 0 (-1)");
     expect_parse_error(replaced("\"tokens\": [1, ", "\"tokens\": [\"1\", "), "token 0 (\"1\")");
     expect_parse_error(replaced("\"tokens\": [1, ", "\"tokens\": [70000, "), "token 0 70000 exceeds 65535");
@@ -306,7 +308,8 @@ TEST(TokenFile, MalformedJson) {
     // in the vocabulary.
     const std::string deep = std::string(100000, '[') + std::string(100000, ']');
     expect_parse_error(replaced("\"tokens\": [", "\"tokens\": [" + deep + ", "), "nested deeper than 256 levels");
-    expect_parse_error(replaced("\"vocabulary\": {", "\"vocabulary\": {\"x\": " + deep + ", "), "nested deeper than 256 levels");
+    expect_parse_error(replaced("\"vocabulary\": {", "\"vocabulary\": {\"x\": " + deep + ", "),
+                       "nested deeper than 256 levels");
     pmtok::testing::expect_error([&] { Vocabulary::from_json("{\"bins\": " + deep + "}"); }, ErrorKind::parse,
                                  "nested deeper than 256 levels");
 }
@@ -333,13 +336,15 @@ TEST(TokenFile, MalformedNpy) {
     expect_parse_error(v9, "unsupported npy format version 9.0");
 
     for (const char* dtype : {"<u4", ">u2", "<i2", "|u1", "<f2", "u2", "<U2"})
-        expect_parse_error(make_npy(std::string("{'descr': '") + dtype + "', 'fortran_order': False, 'shape': (3,), }", data),
-                           std::string("npy dtype is '") + dtype + "', expected '<u2'");
+        expect_parse_error(
+            make_npy(std::string("{'descr': '") + dtype + "', 'fortran_order': False, 'shape': (3,), }", data),
+            std::string("npy dtype is '") + dtype + "', expected '<u2'");
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': True, 'shape': (3,), }", data), "Fortran order");
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (1, 3), }", data), "2 dimensions");
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (), }", data), "0 dimensions");
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (3), }", data), "not a tuple");
-    expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (-3,), }", data), "non-negative integer");
+    expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (-3,), }", data),
+                       "non-negative integer");
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False}", data), "missing key 'shape'");
     expect_parse_error(make_npy("{'descr': '<u2', 'shape': (3,)}", data), "missing key 'fortran_order'");
     expect_parse_error(make_npy("{'descr': '<u2', 'descr': '<u2', 'fortran_order': False, 'shape': (3,)}", data),
@@ -349,8 +354,8 @@ TEST(TokenFile, MalformedNpy) {
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (3,), } junk", data),
                        "unexpected characters");
     expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': no, 'shape': (3,), }", data), "True or False");
-    expect_parse_error(make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (99999999999999999999999,), }", data),
-                       "overflows");
+    expect_parse_error(
+        make_npy("{'descr': '<u2', 'fortran_order': False, 'shape': (99999999999999999999999,), }", data), "overflows");
 
     // Truncated data, and extra bytes after it.
     expect_parse_error(make_npy(ok_dict, data.substr(0, 5)), "npy data truncated: shape says 3 items");

@@ -59,6 +59,7 @@ TEST(Golden, TetrahedronWithOneInteriorSplit) {
     // Canonical order sorts by (y, x, z): A(0,0,0)=0, D(0,0,10)=1, B(10,0,0)=2, C(0,10,0)=3.
     const QuantizedMesh base{128, {A, B, C, D}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
     const ProgressiveMesh pm{base, {VSplit{A, B, D, T, true, true}}};
+    // clang-format off
     const std::vector<Token> expected = {
         bos,
         c(0), c(0), c(0),   c(0), c(0), c(10),  c(0), c(10), c(0),   // (0,1,3) = A D C
@@ -68,6 +69,7 @@ TEST(Golden, TetrahedronWithOneInteriorSplit) {
         sep,
         c(0), c(0), c(0),  c(10), c(0), c(0),  c(0), c(0), c(10),  c(3), c(3), c(3),  // s l r t
         eos};
+    // clang-format on
     SequenceStats st;
     EXPECT_EQ(serialize(pm, Vocabulary{}, 0, &st), expected);
     EXPECT_EQ(st.tokens, expected.size());
@@ -86,8 +88,8 @@ TEST(Golden, TriangleWithABoundarySplit) {
     // (y, x, z) order: A=0, B=1, C=2. s = A, l = <nil>, r = B: t becomes an ear on edge A-B.
     const QuantizedMesh base{128, {A, B, C}, {{0, 1, 2}}};
     const ProgressiveMesh pm{base, {VSplit{A, {}, B, T, false, true}}};
-    const std::vector<Token> expected = {bos, c(0), c(0), c(0), c(10), c(0), c(0), c(0), c(10), c(0), sep,
-                                         c(0), c(0), c(0), nil, c(10), c(0), c(0), c(3), c(3), c(3), eos};
+    const std::vector<Token> expected = {bos,  c(0), c(0), c(0), c(10), c(0), c(0), c(0), c(10), c(0), sep,
+                                         c(0), c(0), c(0), nil,  c(10), c(0), c(0), c(3), c(3),  c(3), eos};
     SequenceStats st;
     EXPECT_EQ(serialize(pm, Vocabulary{}, 0, &st), expected);
     EXPECT_EQ(st.boundary_vsplits, 1u);
@@ -100,8 +102,8 @@ TEST(Golden, EarWhereSKeepsOneFace) {
     // s = A, l = B, r = <nil>: the walk from B to the gap meets nothing, so face ABC moves to t and
     // s keeps only the new face (t, s, l) = (T, A, B).
     const QuantizedMesh base{128, {A, B, C}, {{0, 1, 2}}};
-    const std::vector<Token> tokens = {bos, c(0), c(0), c(0), c(10), c(0), c(0), c(0), c(10), c(0), sep,
-                                       c(0), c(0), c(0), c(10), c(0), c(0), nil, c(3), c(3), c(3), eos};
+    const std::vector<Token> tokens = {bos,  c(0), c(0), c(0),  c(10), c(0), c(0), c(0), c(10), c(0), sep,
+                                       c(0), c(0), c(0), c(10), c(0),  c(0), nil,  c(3), c(3),  c(3), eos};
     EXPECT_EQ(serialize(ProgressiveMesh{base, {VSplit{A, B, {}, T, true, false}}}, Vocabulary{}), tokens);
     const QuantizedMesh m = decode_level(tokens, Vocabulary{}, 1);
     EXPECT_TRUE(same_mesh(m, QuantizedMesh{128, {A, B, C, T}, {{3, 1, 2}, {3, 0, 1}}}));
@@ -321,7 +323,7 @@ TEST(Mask, ASecondCornerThatReusesADirectedEdgeIsRefused) {
     ASSERT_TRUE(d.feed(bos).ok());
     for (uint16_t q : {0, 0, 0, 1, 0, 0, 0, 1, 0}) ASSERT_TRUE(d.feed(c(q)).ok());  // A B C
     for (uint16_t q : {0, 0, 0, 1, 0}) ASSERT_TRUE(d.feed(c(q)).ok());              // A, then B's x y
-    EXPECT_EQ(d.feed(c(0)).error, DecodeError::base_edge_conflict);                  // B again: A -> B used
+    EXPECT_EQ(d.feed(c(0)).error, DecodeError::base_edge_conflict);                 // B again: A -> B used
     EXPECT_FALSE(bit(d.allowed(), c(0)));
     EXPECT_TRUE(d.feed(c(1)).ok());  // (1, 0, 1) is new
 }
@@ -339,15 +341,17 @@ TEST(Malformed, RejectedWithReasonAndPosition) {
     fails_with({bos, c(1), c(2), c(3), c(4), c(5), c(6), c(7), c(8), sep}, "sep_mid_face");
     fails_with({bos, sep}, "empty_base");
     fails_with({bos, eos}, "eos_in_base");
-    fails_with({bos, c(1), c(2), c(3), eos}, "eos_in_base");                                   // mid-face
+    fails_with({bos, c(1), c(2), c(3), eos}, "eos_in_base");                                      // mid-face
     fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0), eos}, "eos_in_base");  // after a face
     fails_with({bos, c(1), c(1), c(1), c(1), c(1), c(1)}, "degenerate_face");
     // Two triangles sharing only a vertex: a bow-tie, caught when <sep> closes M0.
-    fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),
-                c(0), c(0), c(0), c(5), c(5), c(0), c(5), c(6), c(0), sep}, "invalid_base_mesh");
+    fails_with({bos,  c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),
+                c(0), c(0), c(0), c(5), c(5), c(0), c(5), c(6), c(0), sep},
+               "invalid_base_mesh");
     // A second face reusing the directed edge of the first is refused at its last coordinate.
-    fails_with({bos, c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),
-                c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(0), c(1), sep}, "base_edge_conflict");
+    fails_with({bos,  c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(1), c(0),
+                c(0), c(0), c(0), c(1), c(0), c(0), c(0), c(0), c(1), sep},
+               "base_edge_conflict");
     fails_with({bos, Token(133)}, "out_of_vocabulary");
     fails_with({bos, Token(60000)}, "out_of_vocabulary");
     std::vector<Token> eos_mid(good.begin(), good.begin() + long(sep_at) + 4);
@@ -392,8 +396,8 @@ TEST(Malformed, RejectedWithReasonAndPosition) {
 }
 
 TEST(Decode, WholeSequencePathAcceptsExactlyWhatTheStateMachineAccepts) {
-    const std::vector<Token> good = serialize(encode_generated(gen::combine(gen::icosphere(1), gen::grid(3), {3, 0, 0})),
-                                              Vocabulary{});
+    const std::vector<Token> good =
+        serialize(encode_generated(gen::combine(gen::icosphere(1), gen::grid(3), {3, 0, 0})), Vocabulary{});
     const size_t sep_at = size_t(std::find(good.begin(), good.end(), Token(sep)) - good.begin());
     std::mt19937 rng(2024);
     size_t accepted = 0, rejected = 0;
@@ -456,7 +460,8 @@ TEST(Decode, LargeMeshesAgreeWithTheStateMachineToo) {
 TEST(Mask, ExactUntilTheGridIsFull) {
     // With 2 bins there are 8 positions: walks fill planes, columns and finally the whole grid.
     const Vocabulary v = Vocabulary::reference(2);
-    const QuantizedMesh tetra{2, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
+    const QuantizedMesh tetra{
+        2, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}}};
     const std::vector<Token> base = serialize(ProgressiveMesh{tetra, {}}, v);
     std::mt19937 rng(5);
     size_t filled = 0;
@@ -468,7 +473,8 @@ TEST(Mask, ExactUntilTheGridIsFull) {
             const std::vector<uint64_t> mask = d.allowed();
             std::vector<Token> choices;
             for (Token t = 0; t < v.size(); ++t)
-                if (bit(mask, t) && (t != eos || d.mesh().positions.size() == 8 || rng() % 8 == 0)) choices.push_back(t);
+                if (bit(mask, t) && (t != eos || d.mesh().positions.size() == 8 || rng() % 8 == 0))
+                    choices.push_back(t);
             if (choices.empty()) choices.push_back(eos);
             const Token t = choices[rng() % choices.size()];
             ASSERT_TRUE(d.feed(t).ok());
@@ -495,6 +501,7 @@ TEST(Truncate, EqualsSerializingWithTheBudget) {
             ASSERT_EQ(truncate_tokens(whole, vocab, budget), serialize(pm, vocab, budget)) << budget;
         pmtok::testing::expect_error([&] { truncate_tokens(whole, vocab, base - 1); }, ErrorKind::too_long, "M0 needs");
         std::vector<Token> cut(whole.begin(), whole.end() - 3);
-        pmtok::testing::expect_error([&] { truncate_tokens(cut, vocab, whole.size()); }, ErrorKind::invalid_sequence, "");
+        pmtok::testing::expect_error([&] { truncate_tokens(cut, vocab, whole.size()); }, ErrorKind::invalid_sequence,
+                                     "");
     }
 }

@@ -41,8 +41,10 @@ int run_dataset(DatasetCommand& c) {
     c.options.repair_method = repair.repair_method;
     c.options.repair_max = repair.repair_max;
     std::vector<std::string> paths;
-    for (const InputPath& in : expand_mesh_inputs(c.inputs)) paths.push_back(in.path);  // unreadable ones become error lines
-    Progress progress(((paths.size() + c.options.slices - 1 - c.options.slice) / c.options.slices) * c.options.variants);
+    for (const InputPath& in : expand_mesh_inputs(c.inputs))
+        paths.push_back(in.path);  // unreadable ones become error lines
+    Progress progress(((paths.size() + c.options.slices - 1 - c.options.slice) / c.options.slices) *
+                      c.options.variants);
     size_t rejected = 0;
     const DatasetSummary s = build_dataset(paths, c.out, c.options, [&](const DatasetProgress& p) {
         progress.tick(p.rejected > rejected);
@@ -78,7 +80,8 @@ int run_dataset(DatasetCommand& c) {
 Command add_dataset(CLI::App& parent) {
     auto c = std::make_shared<DatasetCommand>();
     DatasetOptions& o = c->options;
-    CLI::App* app = parent.add_subcommand("dataset", "Tokenize many meshes into NumPy shards with a manifest; resumable");
+    CLI::App* app =
+        parent.add_subcommand("dataset", "Tokenize many meshes into NumPy shards with a manifest; resumable");
     app->add_option("paths", c->inputs, "Mesh files, directories (searched recursively) or @list files")->required();
     app->add_option("-o,--out", c->out, "Output directory (created if missing; a rerun resumes)")->required();
     add_jobs_option(*app, o.jobs);

@@ -54,8 +54,8 @@ int run_decode(const DecodeCliOptions& o) {
 
 Command add_decode(CLI::App& parent) {
     auto o = std::make_shared<DecodeCliOptions>();
-    CLI::App* app = parent.add_subcommand(
-        "decode", "Decode a token file (json/txt/npy) into a mesh (.obj .ply .off .stl .glb)");
+    CLI::App* app =
+        parent.add_subcommand("decode", "Decode a token file (json/txt/npy) into a mesh (.obj .ply .off .stl .glb)");
     app->add_option("tokens", o->input, "The token file; '-' is stdin")->required();
     app->add_option("-o,--output", o->output, "Output mesh file")->required();
     o->splits_opt = app->add_option("--splits", o->splits, "Stop after K vsplits (0: the base mesh M0)");

@@ -22,8 +22,8 @@ struct EncodeCliOptions {
 };
 
 int run_encode(const EncodeCliOptions& o) {
-    const TokenFormat format = !o.format.empty() ? token_format_from_string(o.format)
-                                                 : token_format_from_path(o.output, TokenFormat::json);
+    const TokenFormat format =
+        !o.format.empty() ? token_format_from_string(o.format) : token_format_from_path(o.output, TokenFormat::json);
     if (o.output == "-" && format == TokenFormat::npy && ::isatty(STDOUT_FILENO))
         throw Failure(kExitUsage, "refusing to write binary npy data to a terminal; use -o FILE.npy");
     check_single_mesh_path(o.input);
@@ -32,9 +32,9 @@ int run_encode(const EncodeCliOptions& o) {
         r = encode_file(o.input, with_repair(encode_options(o.bins, o.engine, o.max_tokens, o.scheme), o.repair));
     } catch (const Error& e) {
         if (e.kind() == ErrorKind::too_long)
-            throw Failure(kExitRejected, with_path(o.input, std::string("rejected: --max-tokens ") +
-                                                                std::to_string(o.max_tokens) +
-                                                                " cannot hold the base mesh M0 (" + e.what() + ")"));
+            throw Failure(kExitRejected,
+                          with_path(o.input, std::string("rejected: --max-tokens ") + std::to_string(o.max_tokens) +
+                                                 " cannot hold the base mesh M0 (" + e.what() + ")"));
         throw Failure(kExitInput, with_path(o.input, e.what()));
     }
     if (!r.accepted())
@@ -60,8 +60,7 @@ int run_encode(const EncodeCliOptions& o) {
 
 Command add_encode(CLI::App& parent) {
     auto o = std::make_shared<EncodeCliOptions>();
-    CLI::App* app = parent.add_subcommand(
-        "encode", "Encode one mesh as tokens: <bos> M0 <sep> vsplits... <eos>");
+    CLI::App* app = parent.add_subcommand("encode", "Encode one mesh as tokens: <bos> M0 <sep> vsplits... <eos>");
     app->add_option("mesh", o->input, "The mesh file (.obj .ply .off .stl .gltf .glb)")->required();
     app->add_option("-o,--output", o->output, "Output token file; '-' is stdout")->capture_default_str();
     add_bins_option(*app, o->bins);

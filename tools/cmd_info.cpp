@@ -46,7 +46,8 @@ std::string moves_text(const CleanReport& r) {
 std::string repair_text(const Prepared& p) {
     const CleanReport& r = p.report;
     if (!p.accepted())
-        return "still rejected: " + std::string(to_string(p.rejection)) + (p.detail.empty() ? "" : " (" + p.detail + ")");
+        return "still rejected: " + std::string(to_string(p.rejection)) +
+               (p.detail.empty() ? "" : " (" + p.detail + ")");
     return "accepted: " + std::to_string(r.vertices_cut) + " vertices cut, " + moves_text(r) + ", " +
            std::to_string(r.faces_removed_by_repair) + " faces removed";
 }
@@ -103,7 +104,9 @@ std::string info_text(const std::string& path, const CheckedEncode& checked, con
     const CleanReport& c = prepared.report;
     out << path << ": ";
     if (prepared.accepted()) out << "accepted\n";
-    else out << "rejected: " << to_string(prepared.rejection) << (prepared.detail.empty() ? "" : " (" + prepared.detail + ")") << '\n';
+    else
+        out << "rejected: " << to_string(prepared.rejection)
+            << (prepared.detail.empty() ? "" : " (" + prepared.detail + ")") << '\n';
     auto row = [&](const char* key, const std::string& value) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "  %-23s ", key);
@@ -183,10 +186,9 @@ int run_info(const InfoOptions& o) {
 
 Command add_info(CLI::App& parent) {
     auto o = std::make_shared<InfoOptions>();
-    CLI::App* app = parent.add_subcommand(
-        "info", "What reading, cleaning and validating each mesh finds; accepted or why not");
-    app->add_option("meshes", o->inputs, "Mesh files, directories (searched recursively) or @list files")
-        ->required();
+    CLI::App* app =
+        parent.add_subcommand("info", "What reading, cleaning and validating each mesh finds; accepted or why not");
+    app->add_option("meshes", o->inputs, "Mesh files, directories (searched recursively) or @list files")->required();
     add_bins_option(*app, o->bins);
     app->add_flag("--json", o->json, "Print one JSON object {\"bins\", \"meshes\": [...]}");
     add_jobs_option(*app, o->jobs);

@@ -82,7 +82,8 @@ void write_strip(const LodOptions& o, LodCursor& cursor, const std::vector<size_
 }
 
 int run_lod(const LodOptions& o) {
-    if (o.dir.empty() && o.strip.empty()) throw Failure(kExitUsage, "lod: give -o DIR (or -o FILE.glb with --single) or --strip FILE.png");
+    if (o.dir.empty() && o.strip.empty())
+        throw Failure(kExitUsage, "lod: give -o DIR (or -o FILE.glb with --single) or --strip FILE.png");
     if (o.single && o.dir.empty()) throw Failure(kExitUsage, "lod: --single needs -o FILE.glb");
     if (o.single && o.format_opt->count() > 0 && o.format != "glb")
         throw Failure(kExitUsage, "lod: --single writes one .glb (--format glb), not ." + o.format);
@@ -116,19 +117,21 @@ int run_lod(const LodOptions& o) {
 Command add_lod(CLI::App& parent) {
     auto o = std::make_shared<LodOptions>();
     CLI::App* app = parent.add_subcommand(
-        "lod", "Write levels of detail M0..M of one mesh as DIR/<stem>-lod<NN>-<faces>f.<ext>, as one .glb "
-               "(--single) or as a captioned PNG strip (--strip)");
+        "lod",
+        "Write levels of detail M0..M of one mesh as DIR/<stem>-lod<NN>-<faces>f.<ext>, as one .glb "
+        "(--single) or as a captioned PNG strip (--strip)");
     app->add_option("mesh", o->input, "The mesh file")->required();
     app->add_option("-o,--output", o->dir, "Output directory (created when missing); with --single, the .glb file");
     CLI::Option* levels = app->add_option("--levels", o->levels, "K evenly spaced levels from M0 to M inclusive")
                               ->check(CLI::Range(size_t(1), size_t(100000)))
                               ->capture_default_str();
-    o->faces_opt = app->add_option("--faces", o->faces, "Face budgets F1,F2,...: the finest level with at most F faces each")
-                       ->delimiter(',');
+    o->faces_opt =
+        app->add_option("--faces", o->faces, "Face budgets F1,F2,...: the finest level with at most F faces each")
+            ->delimiter(',');
     levels->excludes(o->faces_opt);
     o->format_opt = app->add_option("--format", o->format, "Output mesh format")
-        ->check(CLI::IsMember({"obj", "ply", "off", "stl", "glb"}))
-        ->capture_default_str();
+                        ->check(CLI::IsMember({"obj", "ply", "off", "stl", "glb"}))
+                        ->capture_default_str();
     app->add_flag("--single", o->single,
                   "Write every chosen level into the one .glb -o names, as nodes linked by MSFT_lod");
     app->add_option("--strip", o->strip, "Also draw the chosen levels side by side, captioned, into this .png");

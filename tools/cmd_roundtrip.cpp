@@ -86,8 +86,7 @@ int run_roundtrip(const RoundtripOptions& o) {
                     print_error(outcome_reason(path, c));
                     break;
             }
-            if (report)
-                report->write(report_line(path, c).dump(-1, ' ', false, Json::error_handler_t::replace) + '\n');
+            if (report) report->write(report_line(path, c).dump(-1, ' ', false, Json::error_handler_t::replace) + '\n');
         });
         progress.finish();
         if (report) report->commit();
@@ -130,10 +129,9 @@ int run_roundtrip(const RoundtripOptions& o) {
 
 Command add_roundtrip(CLI::App& parent) {
     auto o = std::make_shared<RoundtripOptions>();
-    CLI::App* app = parent.add_subcommand(
-        "roundtrip", "Encode, decode and check each mesh comes back exactly (every level valid)");
-    app->add_option("paths", o->inputs, "Mesh files, directories (searched recursively) or @list files")
-        ->required();
+    CLI::App* app =
+        parent.add_subcommand("roundtrip", "Encode, decode and check each mesh comes back exactly (every level valid)");
+    app->add_option("paths", o->inputs, "Mesh files, directories (searched recursively) or @list files")->required();
     add_jobs_option(*app, o->jobs);
     app->add_option("--report", o->report,
                     "Write one JSON line per mesh: path, status, reason, faces, base_faces, vsplits, tokens, "

@@ -26,8 +26,8 @@ int run_stats(const StatsOptions& o) {
     const std::vector<InputPath> inputs = expand_mesh_inputs(o.inputs);
 
     size_t accepted = 0, errors = 0, rejected_total = 0;
-    size_t faces = 0, base_faces = 0, base_tokens = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0, dropped = 0,
-           escapes = 0;
+    size_t faces = 0, base_faces = 0, base_tokens = 0, tokens = 0, without_halfedge = 0, vsplits = 0, boundary = 0,
+           dropped = 0, escapes = 0;
     double ratio_sum = 0;
     std::map<std::string, size_t> rejected;
     StageTimes times;
@@ -130,8 +130,7 @@ Command add_stats(CLI::App& parent) {
     auto o = std::make_shared<StatsOptions>();
     CLI::App* app = parent.add_subcommand(
         "stats", "Compression table over meshes: tokens relative to MeshXL, M0 and boundary shares");
-    app->add_option("paths", o->inputs, "Mesh files, directories (searched recursively) or @list files")
-        ->required();
+    app->add_option("paths", o->inputs, "Mesh files, directories (searched recursively) or @list files")->required();
     app->add_flag("--json", o->json, "Print one JSON object");
     add_jobs_option(*app, o->jobs);
     add_bins_option(*app, o->bins);

@@ -35,8 +35,9 @@ ProgressiveMesh progressive_of(const ViewOptions& o) {
 
 int run_view(const ViewOptions& o) {
     if (!viewer_available())
-        throw Failure(kExitUnavailable, "view: this pmtok was built without three.js (run scripts/install-deps.sh, "
-                                        "then cmake and build again)");
+        throw Failure(kExitUnavailable,
+                      "view: this pmtok was built without three.js (run scripts/install-deps.sh, "
+                      "then cmake and build again)");
     const ProgressiveMesh pm = progressive_of(o);
     try {
         write_view_page(o.output, pm, std::filesystem::path(o.input).filename().string());

@@ -46,7 +46,8 @@ CLI::Option* add_engine_option(CLI::App& app, std::string& engine) {
 }
 
 CLI::Option* add_scheme_option(CLI::App& app, std::string& scheme) {
-    return app.add_option("--scheme", scheme, "Token scheme: vertexregen (the paper's layout) or compact (docs/format.md)")
+    return app
+        .add_option("--scheme", scheme, "Token scheme: vertexregen (the paper's layout) or compact (docs/format.md)")
         ->check(CLI::IsMember({"vertexregen", "compact"}))
         ->capture_default_str();
 }
@@ -58,8 +59,9 @@ CLI::Option* add_jobs_option(CLI::App& app, unsigned& jobs) {
 }
 
 CLI::Option* add_max_tokens_option(CLI::App& app, size_t& max_tokens) {
-    return app.add_option("--max-tokens", max_tokens,
-                          "Keep M0 and the longest prefix of whole vsplits that fits (0: no limit)")
+    return app
+        .add_option("--max-tokens", max_tokens,
+                    "Keep M0 and the longest prefix of whole vsplits that fits (0: no limit)")
         ->capture_default_str();
 }
 

@@ -26,10 +26,10 @@ using Json = nlohmann::ordered_json;
 // Exit codes of every subcommand.
 enum ExitCode : int {
     kExitOk = 0,
-    kExitUsage = 1,     // command-line parse errors, bad option values
-    kExitInput = 2,     // an input cannot be read or an output cannot be written
-    kExitRejected = 3,  // the single input mesh was rejected
-    kExitMismatch = 4,  // verification failed
+    kExitUsage = 1,        // command-line parse errors, bad option values
+    kExitInput = 2,        // an input cannot be read or an output cannot be written
+    kExitRejected = 3,     // the single input mesh was rejected
+    kExitMismatch = 4,     // verification failed
     kExitUnavailable = 5,  // this build lacks what the command needs (pmtok view without three.js)
 };
 

@@ -37,9 +37,8 @@ int main(int argc, char** argv) {
         "was rejected, 4 verification failed, 5 this build lacks the feature (view without three.js).";
     app.footer(exit_codes);  // inherited by the subcommands
 
-    std::vector<Command> commands = {add_info(app),      add_encode(app), add_decode(app),
-                                     add_roundtrip(app), add_stats(app),  add_lod(app),
-                                     add_dataset(app),   add_view(app)};
+    std::vector<Command> commands = {add_info(app),  add_encode(app), add_decode(app),  add_roundtrip(app),
+                                     add_stats(app), add_lod(app),    add_dataset(app), add_view(app)};
     app.footer(exit_codes + "\nRun 'pmtok SUBCOMMAND --help' for the options of a subcommand.");
 
     // CLI11 reports a misspelt subcommand as "a subcommand is required"; name it instead.

@@ -23,17 +23,17 @@ struct DatasetOptions {
     uint32_t bins = 128;
     Engine engine = Engine::fast;
     Scheme scheme = Scheme::vertexregen;  // the token layout, recorded in vocab.json
-    size_t max_faces = 0;         // skip inputs with more faces as read (0: no limit)
-    size_t max_tokens = 0;        // truncate sequences to this length (0: no limit)
-    size_t shard_size = 1000;     // (input, variant) units per shard
-    uint32_t slice = 0;           // process only slice `slice` of `slices`: inputs i with i % slices == slice
+    size_t max_faces = 0;                 // skip inputs with more faces as read (0: no limit)
+    size_t max_tokens = 0;                // truncate sequences to this length (0: no limit)
+    size_t shard_size = 1000;             // (input, variant) units per shard
+    uint32_t slice = 0;                   // process only slice `slice` of `slices`: inputs i with i % slices == slice
     uint32_t slices = 1;
-    uint32_t variants = 1;        // augmented variants per input; variant 0 is the original mesh
-    uint64_t seed = 0;            // augmentation seed
+    uint32_t variants = 1;  // augmented variants per input; variant 0 is the original mesh
+    uint64_t seed = 0;      // augmentation seed
     bool repair = false;
     RepairMethod repair_method = RepairMethod::cut;  // with repair (docs/format.md 2.1)
     double repair_max = 0.05;
-    bool verify = false;          // decode every sequence and check it before writing
+    bool verify = false;  // decode every sequence and check it before writing
     unsigned jobs = 1;
     size_t stop_after_shards = 0;  // fault injection for tests: stop (as if killed) after writing N shards
 };
@@ -44,9 +44,9 @@ struct DatasetProgress {
 };
 
 struct DatasetSummary {
-    size_t units = 0;                        // (input, variant) pairs in this slice
-    std::map<std::string, size_t> status;    // ok / rejected / error / skipped
-    std::map<std::string, size_t> reasons;   // rejection and error reasons
+    size_t units = 0;                       // (input, variant) pairs in this slice
+    std::map<std::string, size_t> status;   // ok / rejected / error / skipped
+    std::map<std::string, size_t> reasons;  // rejection and error reasons
     size_t shards = 0, shards_reused = 0;
     size_t sequences = 0, tokens = 0, faces = 0, truncated = 0;
     // What repair did over the units (with DatasetOptions::repair): faces removed, copies of
@@ -54,7 +54,7 @@ struct DatasetSummary {
     size_t repair_faces_removed = 0, repair_vertices_cut = 0, repair_copies_moved = 0, repair_copies_moved_far = 0;
     size_t repair_max_displacement = 0;
     double seconds = 0;
-    bool interrupted = false;                // stop_after_shards took effect
+    bool interrupted = false;  // stop_after_shards took effect
 };
 
 // ---- the steps of build_dataset, for running its shards elsewhere (docs/distributed.md) -----------
@@ -94,16 +94,16 @@ DatasetSummary build_dataset_shard(const std::string& out_dir, const DatasetShar
                                    const std::function<void(const DatasetProgress&)>& progress = {});
 
 // After every shard is complete: removes the temporary files of writers killed during the run,
-// concatenates the manifest parts into manifest.jsonl and writes vocab.json and summary.json, whose timing block records `seconds` and `shards_reused` (the only
-// numbers that differ between runs). Returns the counts of the whole run. Throws pmtok::Error(io)
-// naming a missing or damaged manifest part.
+// concatenates the manifest parts into manifest.jsonl and writes vocab.json and summary.json, whose timing block
+// records `seconds` and `shards_reused` (the only numbers that differ between runs). Returns the counts of the whole
+// run. Throws pmtok::Error(io) naming a missing or damaged manifest part.
 DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
                               const DatasetOptions& options, double seconds, size_t shards_reused);
 
-// The whole job on this machine. Writes into out_dir (created if missing): tokens-NNNNN.npy, offsets-NNNNN.npy, manifest-NNNNN.jsonl
-// per shard, then manifest.jsonl, vocab.json, summary.json. Shards already complete from an earlier
-// run with the same inputs and options are reused. Throws pmtok::Error(io) when out_dir cannot be
-// written, and pmtok::Error(invalid_argument) when out_dir holds a run with other inputs or options.
+// The whole job on this machine. Writes into out_dir (created if missing): tokens-NNNNN.npy, offsets-NNNNN.npy,
+// manifest-NNNNN.jsonl per shard, then manifest.jsonl, vocab.json, summary.json. Shards already complete from an
+// earlier run with the same inputs and options are reused. Throws pmtok::Error(io) when out_dir cannot be written, and
+// pmtok::Error(invalid_argument) when out_dir holds a run with other inputs or options.
 DatasetSummary build_dataset(const std::vector<std::string>& inputs, const std::string& out_dir,
                              const DatasetOptions& options,
                              const std::function<void(const DatasetProgress&)>& progress = {});

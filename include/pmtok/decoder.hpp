@@ -82,7 +82,7 @@ public:
     bool accepts(Token token) const;  // feed's verdict without feeding
 
     Phase phase() const;
-    size_t position() const;         // tokens accepted so far
+    size_t position() const;  // tokens accepted so far
     size_t splits_applied() const;
     bool at_split_boundary() const;  // in the split phase with no vsplit half-fed
     const Vocabulary& vocabulary() const;

@@ -22,8 +22,8 @@ struct Image {
 };
 
 struct StripStyle {
-    int tile = 256;        // width and height of each level's picture, in pixels (16..4096)
-    int caption = 24;      // height of the caption band under each picture
+    int tile = 256;    // width and height of each level's picture, in pixels (16..4096)
+    int caption = 24;  // height of the caption band under each picture
     uint8_t background[3] = {255, 255, 255};
     uint8_t surface[3] = {110, 150, 200};  // lit by a light behind the camera, Lambert, both sides
     uint8_t text[3] = {0, 0, 0};

@@ -23,8 +23,8 @@ struct EncodeOptions {
     uint32_t bins = 128;
     Engine engine = Engine::fast;
     Scheme scheme = Scheme::vertexregen;  // the token layout (the vocabulary is Vocabulary::for_scheme)
-    size_t max_tokens = 0;  // 0: no limit
-    bool repair = false;    // see PrepareOptions::repair
+    size_t max_tokens = 0;                // 0: no limit
+    bool repair = false;                  // see PrepareOptions::repair
     RepairMethod repair_method = RepairMethod::cut;
     double repair_max = 0.05;
     // Applied after normalization, before quantization: a data loader can tokenize augmented copies
@@ -54,9 +54,9 @@ EncodeResult encode_mesh(const Mesh& mesh, const EncodeOptions& options = {});
 EncodeResult encode_file(const std::string& path, const EncodeOptions& options = {});
 
 struct VerifyResult {
-    bool exact = false;       // the last level equals `expected` exactly
+    bool exact = false;  // the last level equals `expected` exactly
     size_t levels_checked = 0;
-    std::string problem;      // when not exact: what went wrong (and at which token or level)
+    std::string problem;  // when not exact: what went wrong (and at which token or level)
 };
 
 // Decodes `tokens` through the Decoder state machine, checks that every level is a valid oriented
@@ -64,8 +64,8 @@ struct VerifyResult {
 // With a truncated sequence, pass the mesh at the truncated level as `expected`. A sequence that does
 // not decode is a result (exact false, the problem says which token); throws only
 // pmtok::Error(invalid_argument) for an invalid vocabulary.
-VerifyResult verify_roundtrip(const std::vector<Token>& tokens, const Vocabulary& vocab,
-                              const QuantizedMesh& expected, bool check_levels = true);
+VerifyResult verify_roundtrip(const std::vector<Token>& tokens, const Vocabulary& vocab, const QuantizedMesh& expected,
+                              bool check_levels = true);
 
 // ---- one input of many: every outcome is a result, never an exception ---------------------------
 // What pmtok roundtrip, pmtok dataset and the Python data loaders do with each input.
@@ -93,12 +93,12 @@ struct CheckedEncode {
     // skipped: "max_faces"; rejected: to_string(Rejection) or "too_long"; mismatch: "verify_failed";
     // error: to_string(ErrorKind) ("io", "parse", ...), "out_of_memory" or "internal".
     std::string reason;
-    std::string detail;      // what went wrong and where (an error's message starts with the input's name)
-    size_t faces_read = 0;   // faces as read, before cleaning (0 when reading failed)
+    std::string detail;     // what went wrong and where (an error's message starts with the input's name)
+    size_t faces_read = 0;  // faces as read, before cleaning (0 when reading failed)
     uint64_t content_hash = 0;
-    bool verified = false;   // ok, and verify_roundtrip proved it
-    EncodeResult result;     // as far as encoding got; tokens and stats when ok
-    double seconds = 0;      // wall time of the whole call
+    bool verified = false;  // ok, and verify_roundtrip proved it
+    EncodeResult result;    // as far as encoding got; tokens and stats when ok
+    double seconds = 0;     // wall time of the whole call
     bool ok() const { return outcome == Outcome::ok; }
 };
 
@@ -106,7 +106,8 @@ struct CheckedEncode {
 // small for M0 (rejected, "too_long"), running out of memory and internal errors all become the
 // outcome; nothing is thrown for the input's sake. A truncated sequence is verified against the
 // mesh at its level.
-CheckedEncode encode_file_checked(const std::string& path, const EncodeOptions& options, const CheckOptions& check = {});
+CheckedEncode encode_file_checked(const std::string& path, const EncodeOptions& options,
+                                  const CheckOptions& check = {});
 // The same for a mesh already in memory (check.variant and hash_content do not apply); `name` is
 // the input's name in messages.
 CheckedEncode encode_mesh_checked(const Mesh& mesh, const EncodeOptions& options, const CheckOptions& check = {},

@@ -53,22 +53,22 @@ Mesh dequantize(const QuantizedMesh& mesh);
 // What cleaning and validation did and found.
 struct CleanReport {
     size_t vertices_in = 0, faces_in = 0;
-    size_t vertices_merged = 0;         // vertices that shared a quantized position with another
-    size_t degenerate_faces = 0;        // faces dropped because two corners became one vertex
-    size_t duplicate_faces = 0;         // faces dropped as an exact repeat (same cyclic order)
-    size_t opposite_faces = 0;          // faces dropped as a reversed repeat of an earlier face
-    size_t unreferenced_vertices = 0;   // vertices dropped because no face uses them
-    size_t faces_flipped = 0;           // faces reversed to make orientation consistent
-    size_t faces_removed_by_repair = 0; // with PrepareOptions::repair (cut: only by its fallback)
-    size_t vertices_cut = 0;            // cut repair: vertex copies made (one per extra fan or sheet)
-    size_t copies_moved = 0;            // cut repair: vertices nudged to a free cell (a copy, or its original)
-    size_t copies_moved_far = 0;        // of them, moved farther than one cell (Chebyshev)
-    size_t max_displacement = 0;        // cut repair: the largest move, in grid cells (Chebyshev)
+    size_t vertices_merged = 0;          // vertices that shared a quantized position with another
+    size_t degenerate_faces = 0;         // faces dropped because two corners became one vertex
+    size_t duplicate_faces = 0;          // faces dropped as an exact repeat (same cyclic order)
+    size_t opposite_faces = 0;           // faces dropped as a reversed repeat of an earlier face
+    size_t unreferenced_vertices = 0;    // vertices dropped because no face uses them
+    size_t faces_flipped = 0;            // faces reversed to make orientation consistent
+    size_t faces_removed_by_repair = 0;  // with PrepareOptions::repair (cut: only by its fallback)
+    size_t vertices_cut = 0;             // cut repair: vertex copies made (one per extra fan or sheet)
+    size_t copies_moved = 0;             // cut repair: vertices nudged to a free cell (a copy, or its original)
+    size_t copies_moved_far = 0;         // of them, moved farther than one cell (Chebyshev)
+    size_t max_displacement = 0;         // cut repair: the largest move, in grid cells (Chebyshev)
     size_t vertices_out = 0, faces_out = 0;
-    size_t components = 0;              // edge-connected components
+    size_t components = 0;  // edge-connected components
     size_t boundary_edges = 0;
     size_t boundary_loops = 0;
-    long euler_characteristic = 0;      // V - E + F of the result
+    long euler_characteristic = 0;  // V - E + F of the result
 };
 // Every field above, in declaration order, under its own name.
 std::vector<Field> fields(const CleanReport& report);
@@ -115,7 +115,7 @@ constexpr int kMaxCutAttempts = 4;
 
 // Which rules turn the soup into the clean mesh.
 enum class Preparation {
-    pmtok,      // normalize over the referenced vertices, then clean and validate as above
+    pmtok,  // normalize over the referenced vertices, then clean and validate as above
     // What the reference tokenizer does, for Engine::reference (docs/format.md §3.1): normalize over
     // every vertex, then CGAL's repair_polygon_soup and orient_polygon_soup; a soup that cannot be
     // oriented without duplicating a point is rejected. Never repairs (repair must be false).
@@ -137,8 +137,8 @@ struct PrepareOptions {
 
 struct Prepared {
     Rejection rejection = Rejection::none;
-    std::string detail;   // for a rejection: what and where (e.g. which edge)
-    QuantizedMesh mesh;   // valid when accepted()
+    std::string detail;  // for a rejection: what and where (e.g. which edge)
+    QuantizedMesh mesh;  // valid when accepted()
     CleanReport report;
     bool accepted() const { return rejection == Rejection::none; }
 };

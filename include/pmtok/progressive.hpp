@@ -57,19 +57,18 @@ struct SimplifyReport {
 // Collapses `mesh` to the coarsest mesh reachable by valid half-edge collapses, recording one split
 // per collapse. Precondition: `mesh` is an oriented 2-manifold with unique positions and no unused
 // vertices (what prepare() accepts); otherwise pmtok::Error(invalid_argument) is thrown.
-ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine = Engine::fast,
-                         SimplifyReport* report = nullptr);
+ProgressiveMesh simplify(const QuantizedMesh& mesh, Engine engine = Engine::fast, SimplifyReport* report = nullptr);
 
 // Why a split cannot be applied to the current mesh.
 enum class SplitError {
     none,
-    s_not_vertex,      // no vertex at s
-    l_not_neighbor,    // l is not a neighbour of s
-    r_not_neighbor,    // r is not a neighbour of s
+    s_not_vertex,    // no vertex at s
+    l_not_neighbor,  // l is not a neighbour of s
+    r_not_neighbor,  // r is not a neighbour of s
     l_equals_r,
     both_nil,
-    nil_at_interior,   // l or r is nil but s is not a boundary vertex
-    t_occupied,        // a vertex already sits at t
+    nil_at_interior,  // l or r is nil but s is not a boundary vertex
+    t_occupied,       // a vertex already sits at t
 };
 const char* to_string(SplitError error);
 
@@ -90,7 +89,8 @@ public:
     // the split is invalid for the current mesh (the mesh is then unchanged).
     bool refine();
     bool coarsen();  // undoes the last split; false at level 0
-    void seek(size_t level);  // clamps to levels(); throws like refine() (the mesh is then at the level before the bad split)
+    void seek(
+        size_t level);  // clamps to levels(); throws like refine() (the mesh is then at the level before the bad split)
 
     // The current mesh. Vertices are numbered M0's first, then t of each split in order; faces are
     // oriented. Valid until the next step.
@@ -129,8 +129,9 @@ ProgressiveMesh transform_positions(const ProgressiveMesh& pm, const GridTransfo
 // Transform number `variant` of the mesh identified by `key` (variant 0: the identity): a random
 // quarter turn, a per-axis scale drawn from [1, max_scale] and reduced where the mesh would not fit
 // the grid, and a shift drawn so that the mesh stays inside it. Scales of at least 1 keep distinct
-// cells distinct, so transform_positions does not refuse these (it would still catch a merge). Like random_augmentation, the numbers
-// depend on (seed, key, variant) alone. Throws Error(invalid_argument) for max_scale < 1.
+// cells distinct, so transform_positions does not refuse these (it would still catch a merge). Like
+// random_augmentation, the numbers depend on (seed, key, variant) alone. Throws Error(invalid_argument) for max_scale
+// < 1.
 GridTransform random_grid_transform(const ProgressiveMesh& pm, uint64_t seed, uint64_t key, uint32_t variant,
                                     double max_scale = 1.25);
 

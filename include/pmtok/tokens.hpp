@@ -62,7 +62,9 @@ struct Vocabulary {
     bool is_low(Token t) const { return t >= low_offset && uint32_t(t - low_offset) < digit_base; }
     bool is_high(Token t) const { return t >= high_offset && uint32_t(t - high_offset) < digit_base; }
     bool is_delta(Token t) const { return t >= delta_offset && uint32_t(t - delta_offset) < delta_count(); }
-    uint32_t coarse_count() const { return (2 * coarse_radius + 1) * (2 * coarse_radius + 1) * (2 * coarse_radius + 1) - 1; }
+    uint32_t coarse_count() const {
+        return (2 * coarse_radius + 1) * (2 * coarse_radius + 1) * (2 * coarse_radius + 1) - 1;
+    }
     bool is_coarse(Token t) const { return t >= coarse_offset && uint32_t(t - coarse_offset) < coarse_count(); }
     // Throws pmtok::Error(invalid_argument) when ids collide or exceed 16 bits, or bins is out of range.
     void validate() const;
@@ -77,7 +79,9 @@ struct Vocabulary {
 // MeshXL spends 9 tokens per face (3 coordinates per corner): the yardstick of every compression
 // figure pmtok prints. 0 for a mesh without faces.
 inline size_t meshxl_tokens(size_t faces) { return 9 * faces; }
-inline double meshxl_ratio(size_t tokens, size_t faces) { return faces ? double(tokens) / double(meshxl_tokens(faces)) : 0; }
+inline double meshxl_ratio(size_t tokens, size_t faces) {
+    return faces ? double(tokens) / double(meshxl_tokens(faces)) : 0;
+}
 
 // The statistics of one sequence; the paper's compression table is built from these.
 struct SequenceStats {

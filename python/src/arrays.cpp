@@ -15,7 +15,9 @@ std::string shape_text(const py::array& a) {
 
 py::array as_array(const py::handle& h, const char* what) {
     py::array a = py::array::ensure(h);
-    if (!a) throw py::type_error(std::string(what) + ": expected an array-like, got " + std::string(py::str(py::type::handle_of(h))));
+    if (!a)
+        throw py::type_error(std::string(what) + ": expected an array-like, got " +
+                             std::string(py::str(py::type::handle_of(h))));
     return a;
 }
 
@@ -48,7 +50,8 @@ std::vector<Vec3> to_positions(const py::handle& h, const char* what) {
     py::array a = as_array(h, what);
     const char k = kind_of(a);
     if (k != 'f' && k != 'i' && k != 'u')
-        throw py::type_error(std::string(what) + ": expected a float array, got dtype " + std::string(py::str(a.dtype())));
+        throw py::type_error(std::string(what) + ": expected a float array, got dtype " +
+                             std::string(py::str(a.dtype())));
     expect_rows_of_3(a, what);
     auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
     std::vector<Vec3> out(size_t(d.shape(0)));
@@ -93,7 +96,8 @@ std::vector<GridPoint> to_grid_points(const py::handle& h, uint32_t bins, const 
 
 std::vector<Token> to_tokens(const py::handle& h, const char* what) {
     py::array a = as_array(h, what);
-    if (a.ndim() != 1) throw py::value_error(std::string(what) + ": expected a 1-D sequence, got shape " + shape_text(a));
+    if (a.ndim() != 1)
+        throw py::value_error(std::string(what) + ": expected a 1-D sequence, got shape " + shape_text(a));
     if (a.size() == 0) return {};
     auto d = integers(a, what);
     std::vector<Token> out(size_t(d.shape(0)));

@@ -108,7 +108,8 @@ threads one shard uses.)doc")
         .def_readwrite("variants", &DatasetOptions::variants)
         .def_readwrite("seed", &DatasetOptions::seed)
         .def_property(
-            "repair", [](const DatasetOptions& o) -> py::object {
+            "repair",
+            [](const DatasetOptions& o) -> py::object {
                 return o.repair ? py::object(py::str(to_string(o.repair_method))) : py::object(py::bool_(false));
             },
             [](DatasetOptions& o, const py::object& repair) { set_repair(o.repair, o.repair_method, repair); },
@@ -118,10 +119,10 @@ threads one shard uses.)doc")
         .def_readwrite("jobs", &DatasetOptions::jobs)
         .def(py::pickle(
             [](const DatasetOptions& o) {
-                return py::make_tuple(o.bins, std::string(to_string(o.engine)), o.max_faces, o.max_tokens, o.shard_size,
-                                      o.variants, o.seed,
-                                      o.repair ? py::object(py::str(to_string(o.repair_method))) : py::object(py::bool_(false)),
-                                      o.repair_max, o.verify, o.jobs, std::string(to_string(o.scheme)));
+                return py::make_tuple(
+                    o.bins, std::string(to_string(o.engine)), o.max_faces, o.max_tokens, o.shard_size, o.variants,
+                    o.seed, o.repair ? py::object(py::str(to_string(o.repair_method))) : py::object(py::bool_(false)),
+                    o.repair_max, o.verify, o.jobs, std::string(to_string(o.scheme)));
             },
             [](const py::tuple& t) {
                 if (t.size() != 12) throw py::value_error("DatasetOptions: unexpected pickled state");
@@ -231,7 +232,9 @@ missing manifest part.)doc");
 
     m.def(
         "dataset_summary_text",
-        [](const py::dict& summary, const std::string& out) { return dataset_summary_text(summary_from_dict(summary), out); },
+        [](const py::dict& summary, const std::string& out) {
+            return dataset_summary_text(summary_from_dict(summary), out);
+        },
         py::arg("summary"), py::arg("out"), R"doc(
 What `pmtok dataset` prints at the end, for a summary from build_dataset or finish_dataset: the
 counts by status, shards and tokens, then a line per reason.)doc");
@@ -288,7 +291,8 @@ temporary name renamed when complete.)doc");
             }
             return from_tokens(out);
         },
-        py::arg("tokens"), py::arg("max_tokens"), py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen", R"doc(
+        py::arg("tokens"), py::arg("max_tokens"), py::arg("bins") = 128, py::kw_only(),
+        py::arg("scheme") = "vertexregen", R"doc(
 The longest prefix of a whole sequence that ends at a vsplit boundary and, with <eos> appended,
 has at most max_tokens tokens: again a valid sequence, a coarser level. Raises MeshRejected
 ("too_long") when M0 alone does not fit.)doc");

@@ -136,7 +136,8 @@ Raises InvalidSequenceError naming the token position and reason. ``scheme`` ("v
             d["problem"] = v.problem;
             return d;
         },
-        py::arg("tokens"), py::arg("expected"), py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen", R"doc(
+        py::arg("tokens"), py::arg("expected"), py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen",
+        R"doc(
 Decodes ``tokens`` through the decoder, proves every level an oriented manifold with unique
 positions, and compares the finest level with ``expected`` = (grid_vertices, faces) as sets of
 oriented faces. Returns {"exact": bool, "levels_checked": int, "problem": str}.)doc");
@@ -168,21 +169,24 @@ that many tokens are refused, and M0 must stay a manifold after every face (docs
                 const FeedResult r = d.feed(Token(token));
                 return r.ok() ? py::object(py::none()) : py::object(py::str(to_string(r.error)));
             },
-            py::arg("token"), "Feeds one token; None when accepted, else the reason it was refused (e.g. 't_occupied').")
+            py::arg("token"),
+            "Feeds one token; None when accepted, else the reason it was refused (e.g. 't_occupied').")
         .def(
             "accepts", [](const Decoder& d, int64_t t) { return t >= 0 && t <= 65535 && d.accepts(Token(t)); },
             py::arg("token"), "What feed() would say, without feeding.")
         .def("allowed", &mask_array, "A bool array of vocabulary size: True where feed() would accept the token.")
-        .def_property_readonly("phase", [](const Decoder& d) { return phase_name(d.phase()); },
-                               "'start', 'base' (M0), 'splits' or 'done'.")
+        .def_property_readonly(
+            "phase", [](const Decoder& d) { return phase_name(d.phase()); },
+            "'start', 'base' (M0), 'splits' or 'done'.")
         .def_property_readonly("position", &Decoder::position, "Tokens accepted so far.")
         .def_property_readonly("splits_applied", &Decoder::splits_applied)
         .def_property_readonly("at_split_boundary", &Decoder::at_split_boundary)
         .def_property_readonly("done", [](const Decoder& d) { return d.phase() == Decoder::Phase::done; })
         .def_property_readonly("vocab_size", [](const Decoder& d) { return d.vocabulary().size(); })
         .def_property_readonly("bins", [](const Decoder& d) { return d.vocabulary().bins; })
-        .def_property_readonly("scheme", [](const Decoder& d) { return std::string(to_string(d.vocabulary().scheme)); },
-                               "'vertexregen' or 'compact': how the tokens are read.")
+        .def_property_readonly(
+            "scheme", [](const Decoder& d) { return std::string(to_string(d.vocabulary().scheme)); },
+            "'vertexregen' or 'compact': how the tokens are read.")
         .def(
             "mesh", [](const Decoder& d) { return mesh_tuple(d.mesh()); },
             "The current mesh (grid_vertices, faces): M0's completed faces, or the mesh after the last vsplit.")
@@ -203,7 +207,8 @@ allows only <pad>.)doc")
         .def_property_readonly("batch_size", &BatchDecoder::size)
         .def_property_readonly("vocab_size", [](const BatchDecoder& b) { return b.vocabulary().size(); })
         .def_property_readonly("bins", [](const BatchDecoder& b) { return b.vocabulary().bins; })
-        .def_property_readonly("scheme", [](const BatchDecoder& b) { return std::string(to_string(b.vocabulary().scheme)); })
+        .def_property_readonly("scheme",
+                               [](const BatchDecoder& b) { return std::string(to_string(b.vocabulary().scheme)); })
         .def(
             "allowed",
             [](const BatchDecoder& b, const py::object& mask) {
@@ -215,7 +220,8 @@ allows only <pad>.)doc")
                 }
                 return out;
             },
-            py::arg("mask") = py::none(), "Fills (or returns a new) (B, vocab) bool mask of every row's next valid tokens.")
+            py::arg("mask") = py::none(),
+            "Fills (or returns a new) (B, vocab) bool mask of every row's next valid tokens.")
         .def(
             "step",
             [](BatchDecoder& b, const py::handle& tokens, const py::object& mask) {
@@ -245,11 +251,13 @@ allows only <pad>.)doc")
         .def(
             "decoder", [](BatchDecoder& b, size_t i) -> Decoder& { return b.row(i); }, py::arg("row"),
             py::return_value_policy::reference_internal, "Row i's Decoder (valid while the BatchDecoder lives).")
-        .def_property_readonly("done", [](const BatchDecoder& b) {
-            py::array_t<bool> a(static_cast<py::ssize_t>(b.size()));
-            for (size_t i = 0; i < b.size(); ++i) a.mutable_data()[i] = b.row(i).phase() == Decoder::Phase::done;
-            return a;
-        })
+        .def_property_readonly("done",
+                               [](const BatchDecoder& b) {
+                                   py::array_t<bool> a(static_cast<py::ssize_t>(b.size()));
+                                   for (size_t i = 0; i < b.size(); ++i)
+                                       a.mutable_data()[i] = b.row(i).phase() == Decoder::Phase::done;
+                                   return a;
+                               })
         .def("reset", &BatchDecoder::reset);
 }
 

@@ -74,7 +74,8 @@ PyEncodeResult finish(EncodeResult&& r, const EncodeOptions& o, const std::strin
 MeshFormat format_argument(const std::string& format) {
     const MeshFormat f = format_from_name(format);
     if (!is_readable(f))
-        throw py::value_error("format: unknown mesh format '" + format + "' (expected one of " + readable_extensions() + ")");
+        throw py::value_error("format: unknown mesh format '" + format + "' (expected one of " + readable_extensions() +
+                              ")");
     return f;
 }
 
@@ -126,9 +127,10 @@ by ``scale``, then add ``shift`` (in the normalized [-1, 1] cube). See also
         .def_readwrite("shift", &Augmentation::shift)
         .def("is_identity", &Augmentation::is_identity)
         .def("__repr__", [](const Augmentation& a) {
-            return "Augmentation(quarter_turns=" + std::to_string(a.quarter_turns) + ", scale=" +
-                   std::string(py::repr(py::float_(a.scale))) + ", shift=(" + std::string(py::repr(py::float_(a.shift[0]))) +
-                   ", " + std::string(py::repr(py::float_(a.shift[1]))) + ", " +
+            return "Augmentation(quarter_turns=" + std::to_string(a.quarter_turns) +
+                   ", scale=" + std::string(py::repr(py::float_(a.scale))) + ", shift=(" +
+                   std::string(py::repr(py::float_(a.shift[0]))) + ", " +
+                   std::string(py::repr(py::float_(a.shift[1]))) + ", " +
                    std::string(py::repr(py::float_(a.shift[2]))) + "))";
         });
 
@@ -193,7 +195,8 @@ coordinates in [-1, 1], or the grid coordinates themselves.)doc");
                       "Sequence statistics: faces, base_faces, vsplits, boundary_vsplits, dropped_vsplits, tokens, "
                       "meshxl_ratio, without_halfedge_tokens.")
         .def_readonly("report", &PyEncodeResult::report, "What cleaning did (the CleanReport fields).")
-        .def_readonly("read_report", &PyEncodeResult::read_report, "What reading noticed (format, triangulated polygons, ...).")
+        .def_readonly("read_report", &PyEncodeResult::read_report,
+                      "What reading noticed (format, triangulated polygons, ...).")
         .def_readonly("times", &PyEncodeResult::times, "Seconds per stage: read, prepare, simplify, serialize.")
         .def_readonly("bins", &PyEncodeResult::bins)
         .def_readonly("engine", &PyEncodeResult::engine)
@@ -245,8 +248,8 @@ options or face indices out of range.)doc";
 
     m.def(
         "encode_file",
-        [](const std::string& path, uint32_t bins, const std::string& engine, const py::object& max_tokens, const py::object& repair,
-           double repair_max, const py::object& augmentation, const std::string& scheme) {
+        [](const std::string& path, uint32_t bins, const std::string& engine, const py::object& max_tokens,
+           const py::object& repair, double repair_max, const py::object& augmentation, const std::string& scheme) {
             const EncodeOptions o = encode_options(bins, engine, max_tokens, repair, repair_max, augmentation, scheme);
             EncodeResult r;
             {
@@ -336,14 +339,16 @@ during training; ``augmentation=`` of encode() instead transforms before simplif
                 return from_tokens(t);
             },
             py::arg("max_tokens") = py::none(), py::kw_only(), py::arg("scheme") = "vertexregen",
-            "Serializes (M0 in canonical order); with max_tokens, M0 and the longest prefix of whole vsplits that fits.")
+            "Serializes (M0 in canonical order); with max_tokens, M0 and the longest prefix of whole vsplits that "
+            "fits.")
         .def(
             "stats",
             [](const ProgressiveMesh& pm, const py::object& max_tokens, const std::string& scheme) {
                 return to_dict(fields(sequence_stats(pm, scheme_from_string(scheme),
                                                      max_tokens.is_none() ? 0 : max_tokens.cast<size_t>())));
             },
-            py::arg("max_tokens") = py::none(), py::kw_only(), py::arg("scheme") = "vertexregen", "The statistics tokens() would have, without building the sequence.")
+            py::arg("max_tokens") = py::none(), py::kw_only(), py::arg("scheme") = "vertexregen",
+            "The statistics tokens() would have, without building the sequence.")
         .def(
             "level",
             [](const ProgressiveMesh& pm, const py::object& k) {
@@ -400,9 +405,10 @@ share a cell.)doc")
             R"doc(Augmentation without simplifying again: a random quarter turn about y, a per-axis scale in
 [1, max_scale] reduced where the mesh would not fit, and a shift that keeps it inside the grid, drawn
 from (seed, key, variant) alone (variant 0 is the identity). Scales of at least 1 never merge cells.)doc")
-        .def("__eq__", [](const ProgressiveMesh& a, const ProgressiveMesh& b) {
-            return a.base.bins == b.base.bins && a.splits == b.splits && same_mesh(a.base, b.base);
-        })
+        .def("__eq__",
+             [](const ProgressiveMesh& a, const ProgressiveMesh& b) {
+                 return a.base.bins == b.base.bins && a.splits == b.splits && same_mesh(a.base, b.base);
+             })
         .def("__repr__", [](const ProgressiveMesh& pm) {
             return "<pmtok.ProgressiveMesh M0 " + std::to_string(pm.base.faces.size()) + " faces, " +
                    std::to_string(pm.splits.size()) + " vsplits, bins " + std::to_string(pm.base.bins) + ">";

@@ -168,8 +168,8 @@ void count(DatasetSummary& s, const Json& line) {
 
 void check_options(const DatasetOptions& o) {
     if (o.slices == 0 || o.slice >= o.slices)
-        throw Error(ErrorKind::invalid_argument, "slice " + std::to_string(o.slice) + "/" + std::to_string(o.slices) +
-                                                     ": need 0 <= K < N");
+        throw Error(ErrorKind::invalid_argument,
+                    "slice " + std::to_string(o.slice) + "/" + std::to_string(o.slices) + ": need 0 <= K < N");
     if (o.shard_size == 0) throw Error(ErrorKind::invalid_argument, "shard size must be positive");
     if (o.variants == 0) throw Error(ErrorKind::invalid_argument, "variants must be at least 1");
 }
@@ -201,7 +201,9 @@ size_t slice_units(size_t inputs, const DatasetOptions& o) {
     return (inputs + o.slices - 1 - o.slice) / o.slices * o.variants;
 }
 
-size_t shard_count(size_t inputs, const DatasetOptions& o) { return (slice_units(inputs, o) + o.shard_size - 1) / o.shard_size; }
+size_t shard_count(size_t inputs, const DatasetOptions& o) {
+    return (slice_units(inputs, o) + o.shard_size - 1) / o.shard_size;
+}
 
 std::string shard_path(const std::string& out_dir, const char* kind, size_t shard, const char* ext) {
     return (fs::path(out_dir) / shard_name(kind, shard, ext)).string();
@@ -332,7 +334,8 @@ DatasetSummary finish_dataset(const std::vector<std::string>& inputs, const std:
     remove_temporaries(out_dir);
     const fs::path dir(out_dir);
     write_file_atomically((dir / "manifest.jsonl").string(), manifest);
-    write_file_atomically((dir / "vocab.json").string(), Json::parse(Vocabulary::for_scheme(o.scheme, o.bins).to_json()).dump(2) + "\n");
+    write_file_atomically((dir / "vocab.json").string(),
+                          Json::parse(Vocabulary::for_scheme(o.scheme, o.bins).to_json()).dump(2) + "\n");
     Json s;
     s["format"] = "pmtok.dataset.summary";
     s["units"] = summary.units;

@@ -132,7 +132,7 @@ bool BaseBuilder::strict_can_finish(GridPoint face[3], int corner, int known) co
 }
 
 BaseBuilder::Default BaseBuilder::verdict_default(GridPoint face[3], int corner, int known,
-                                                 std::vector<uint16_t>& exceptions) const {
+                                                  std::vector<uint16_t>& exceptions) const {
     if (known == 2) {
         // The positions of the column that are vertices or corners of this face are the exceptions;
         // the rest are fresh, and a fresh position's verdict depends only on how many fresh positions

@@ -70,11 +70,11 @@ private:
     std::vector<uint32_t> border_in_, border_out_;  // strict mode only
     std::vector<GridPoint> positions_;
     std::vector<Triangle> faces_;
-    FlatMap64<uint32_t> index_;           // position -> vertex
-    FlatMap64<uint8_t> directed_edges_;   // (a, b) of every face edge a -> b
+    FlatMap64<uint32_t> index_;          // position -> vertex
+    FlatMap64<uint8_t> directed_edges_;  // (a, b) of every face edge a -> b
     GridOccupancy occupancy_;
-    std::vector<uint16_t> crowded_planes_;                          // at most two positions free
-    std::vector<std::pair<uint16_t, uint16_t>> crowded_columns_;    // at most two positions free
+    std::vector<uint16_t> crowded_planes_;                        // at most two positions free
+    std::vector<std::pair<uint16_t, uint16_t>> crowded_columns_;  // at most two positions free
 };
 
 }  // namespace pmtok

@@ -1,7 +1,7 @@
 // The compact split phase (docs/format.md, "The compact scheme"): s as a vertex number, l and r as
 // one number (their places in s's canonical ring, <nil> included), t as one offset token from the
-// anchor, a block token and an offset within the block, or, beyond the blocks' reach, 3 coordinates. Numbers are digit tokens: high* low, no
-// leading zero. Every number below its bound is valid, so a number's check is a range check.
+// anchor, a block token and an offset within the block, or, beyond the blocks' reach, 3 coordinates. Numbers are digit
+// tokens: high* low, no leading zero. Every number below its bound is valid, so a number's check is a range check.
 #include <algorithm>
 #include <array>
 
@@ -98,7 +98,9 @@ private:
     // Up to 256 bins the offsets' mask reads a bit per cell: each (x, y) column is a row of words
     // (at most 2 MiB a decoder); above, it looks the columns up in the occupancy index.
     static constexpr uint32_t kDenseBins = 256;
-    const uint64_t* row(int32_t x, int32_t y) const { return dense_.data() + (size_t(x) * vocab_.bins + size_t(y)) * row_words_; }
+    const uint64_t* row(int32_t x, int32_t y) const {
+        return dense_.data() + (size_t(x) * vocab_.bins + size_t(y)) * row_words_;
+    }
     void occupy(const GridPoint& p) {
         if (dense_.empty()) return;
         uint64_t* r = dense_.data() + (size_t(p[0]) * vocab_.bins + p[1]) * row_words_;
@@ -180,7 +182,8 @@ private:
     }
     bool escape_y_ok(uint16_t x, uint16_t y) const {
         const Box b = box(anchor(), reach());
-        const uint64_t taken = occupancy_.in_column(x, y), in_box = b.has(0, x) && b.has(1, y) ? uint64_t(b.span(2)) : 0;
+        const uint64_t taken = occupancy_.in_column(x, y),
+                       in_box = b.has(0, x) && b.has(1, y) ? uint64_t(b.span(2)) : 0;
         if (taken + in_box < vocab_.bins) return true;
         return vocab_.bins - in_box > taken - (in_box ? column_in(b, x, y) : 0);
     }
@@ -310,15 +313,15 @@ private:
     }
 
     Field field_ = Field::s;
-    uint64_t value_ = 0;  // the digits of the number being read, so far
-    int digits_ = 0;      // how many
+    uint64_t value_ = 0;          // the digits of the number being read, so far
+    int digits_ = 0;              // how many
     std::vector<uint32_t> ring_;  // s's neighbours from the canonical start
     bool ring_boundary_ = false;
-    uint64_t pairs_ = 0;          // how many (l, r) numbers s's ring has
+    uint64_t pairs_ = 0;  // how many (l, r) numbers s's ring has
     uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
     GridPoint anchor_{};
-    bool coarse_ = false;  // a block token was read: the offset within it comes next
-    Centre centre_{};       // that block's centre
+    bool coarse_ = false;          // a block token was read: the offset within it comes next
+    Centre centre_{};              // that block's centre
     std::vector<uint64_t> dense_;  // a bit per cell, up to kDenseBins
     uint32_t row_words_ = 0;
     uint16_t pending_[2] = {};  // t's escape coordinates so far

@@ -55,7 +55,9 @@ struct Decoder::State {
     std::unique_ptr<SplitPhase> splits;  // from <sep> on
 
     State(const Vocabulary& v, DecoderOptions o)
-        : vocab(v), options(o), vocab_size((v.validate(), v.size())),
+        : vocab(v),
+          options(o),
+          vocab_size((v.validate(), v.size())),
           base_phase(v, o.max_tokens > 0, o.canonical_base) {}
 
     void start_splits() {
@@ -71,7 +73,9 @@ struct Decoder::State {
     // ---- the one verdict ---------------------------------------------------------------------
 
     // With a budget: can `needed` more tokens, this one included, still be taken?
-    bool within_budget(size_t needed) const { return options.max_tokens == 0 || position + needed <= options.max_tokens; }
+    bool within_budget(size_t needed) const {
+        return options.max_tokens == 0 || position + needed <= options.max_tokens;
+    }
     // The budget's verdict on starting a face (9 tokens, then <sep> <eos>), a vsplit (its most
     // tokens, then <eos>), or the sequence (<bos>, a face, <sep>, <eos>); what is started can always
     // be finished.
@@ -79,8 +83,10 @@ struct Decoder::State {
         if (options.max_tokens == 0) return true;
         switch (phase) {
             case Phase::start: return within_budget(12);
-            case Phase::base: return t == vocab.sep ? within_budget(2) : !base_phase.at_face_start() || within_budget(11);
-            case Phase::splits: return t == vocab.eos || !splits->at_boundary() || within_budget(splits->max_split_tokens() + 1);
+            case Phase::base:
+                return t == vocab.sep ? within_budget(2) : !base_phase.at_face_start() || within_budget(11);
+            case Phase::splits:
+                return t == vocab.eos || !splits->at_boundary() || within_budget(splits->max_split_tokens() + 1);
             case Phase::done: return true;
         }
         return true;
@@ -144,7 +150,8 @@ struct Decoder::State {
                 return;
             case Phase::base: {
                 const bool face_start = base_phase.at_face_start();
-                if (face_start && base_phase.check_sep() == DecodeError::none && budget_allows(vocab.sep)) allow(mask, vocab.sep);
+                if (face_start && base_phase.check_sep() == DecodeError::none && budget_allows(vocab.sep))
+                    allow(mask, vocab.sep);
                 if (face_start && !within_budget(11)) return;  // no room for another face
                 return base_phase.allow_coords(mask);
             }
@@ -214,7 +221,8 @@ ProgressiveMesh progressive_of(State&& s) {
 ProgressiveMesh Decoder::progressive() const { return progressive_of(*state_); }
 
 bool Decoder::last_split_is_manifold() const {
-    return state_->phase == Phase::start || state_->phase == Phase::base || state_->splits->mesh().last_split_is_manifold();
+    return state_->phase == Phase::start || state_->phase == Phase::base ||
+           state_->splits->mesh().last_split_is_manifold();
 }
 
 void Decoder::reset() { state_ = std::make_unique<State>(state_->vocab, state_->options); }
@@ -228,8 +236,8 @@ Decoder run(const std::vector<Token>& tokens, const Vocabulary& vocab, DecoderOp
     for (size_t i = 0; i < tokens.size(); ++i) {
         const FeedResult r = d.feed(tokens[i]);
         if (!r.ok())
-            throw Error(ErrorKind::invalid_sequence,
-                        "token " + std::to_string(i) + " (id " + std::to_string(tokens[i]) + "): " + to_string(r.error));
+            throw Error(ErrorKind::invalid_sequence, "token " + std::to_string(i) + " (id " +
+                                                         std::to_string(tokens[i]) + "): " + to_string(r.error));
         if (d.at_split_boundary() && stop(d)) return d;
     }
     if (d.phase() != Decoder::Phase::done)

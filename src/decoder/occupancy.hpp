@@ -29,8 +29,8 @@ public:
     }
 
     uint32_t in_plane(uint16_t x) const { return count_x_[x]; }
-    const std::vector<uint16_t>& xs() const { return xs_; }            // the x values present
-    const std::vector<uint16_t>& full_xs() const { return full_xs_; }  // planes wholly taken (rare)
+    const std::vector<uint16_t>& xs() const { return xs_; }                  // the x values present
+    const std::vector<uint16_t>& full_xs() const { return full_xs_; }        // planes wholly taken (rare)
     const std::vector<uint16_t>& ys(uint16_t x) const { return ys_of_[x]; }  // y values present at x
     // The z values present at (x, y); empty when none.
     const std::vector<uint16_t>& column(uint16_t x, uint16_t y) const {
@@ -44,7 +44,7 @@ private:
     static uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }
 
     uint32_t bins_ = 0;
-    std::vector<uint32_t> count_x_;             // vertices per x value
+    std::vector<uint32_t> count_x_;  // vertices per x value
     std::vector<uint16_t> xs_, full_xs_;
     std::vector<std::vector<uint16_t>> ys_of_;  // per x: the distinct y values present
     FlatMap64<uint32_t> column_of_;             // (x, y) -> index into zs_of_

@@ -52,10 +52,14 @@ public:
                 if (grid_full()) return;
                 for (uint16_t x : occupancy_.xs()) allow(mask, vocab_.coord(x));
                 return;
-            case 3: case 4: case 5:
+            case 3:
+            case 4:
+            case 5:
                 if (slot_ == 3 && ring_boundary_) allow(mask, vocab_.nil);
                 return allow_ring(mask, 3, kNil);
-            case 6: case 7: case 8:
+            case 6:
+            case 7:
+            case 8:
                 if (slot_ == 6 && ring_boundary_ && l_ != kNil) allow(mask, vocab_.nil);
                 return allow_ring(mask, 6, l_);
             case 1:
@@ -107,16 +111,26 @@ private:
 
     DecodeError check_coord(uint16_t c) const {
         switch (slot_) {
-            case 0: return grid_full() ? DecodeError::grid_full : (occupancy_.in_plane(c) ? DecodeError::none : DecodeError::s_not_vertex);
+            case 0:
+                return grid_full() ? DecodeError::grid_full
+                                   : (occupancy_.in_plane(c) ? DecodeError::none : DecodeError::s_not_vertex);
             case 1: return occupancy_.in_column(pending_[0], c) ? DecodeError::none : DecodeError::s_not_vertex;
-            case 2: return (found_ = mesh_.find({pending_[0], pending_[1], c})) != kNil ? DecodeError::none : DecodeError::s_not_vertex;
-            case 3: case 4: case 5:
-                return (found_ = match_ring(3, c, kNil)) != kNil ? DecodeError::none : DecodeError::l_not_neighbor;
-            case 6: case 7: case 8:
-                return (found_ = match_ring(6, c, l_)) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
-            case 9: return uint64_t(occupancy_.in_plane(c)) < uint64_t(vocab_.bins) * vocab_.bins ? DecodeError::none : DecodeError::t_occupied;
-            case 10: return occupancy_.in_column(pending_[9], c) < vocab_.bins ? DecodeError::none : DecodeError::t_occupied;
-            default: return mesh_.find({pending_[9], pending_[10], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
+            case 2:
+                return (found_ = mesh_.find({pending_[0], pending_[1], c})) != kNil ? DecodeError::none
+                                                                                    : DecodeError::s_not_vertex;
+            case 3:
+            case 4:
+            case 5: return (found_ = match_ring(3, c, kNil)) != kNil ? DecodeError::none : DecodeError::l_not_neighbor;
+            case 6:
+            case 7:
+            case 8: return (found_ = match_ring(6, c, l_)) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
+            case 9:
+                return uint64_t(occupancy_.in_plane(c)) < uint64_t(vocab_.bins) * vocab_.bins ? DecodeError::none
+                                                                                              : DecodeError::t_occupied;
+            case 10:
+                return occupancy_.in_column(pending_[9], c) < vocab_.bins ? DecodeError::none : DecodeError::t_occupied;
+            default:
+                return mesh_.find({pending_[9], pending_[10], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
         }
     }
 
@@ -158,8 +172,8 @@ private:
         return i + 1 == n;
     }
 
-    uint16_t pending_[12] = {};  // coordinates of the vsplit being read
-    int slot_ = 0;               // how many of them (a <nil> counts as a whole point: slot jumps by 3)
+    uint16_t pending_[12] = {};   // coordinates of the vsplit being read
+    int slot_ = 0;                // how many of them (a <nil> counts as a whole point: slot jumps by 3)
     std::vector<uint32_t> ring_;  // neighbours of s
     bool ring_boundary_ = false;
     uint32_t s_ = kNil, l_ = kNil, r_ = kNil;

@@ -36,8 +36,8 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, bool
 std::string encode_obj(const Mesh& mesh);
 std::string encode_ply(const Mesh& mesh);  // binary little endian, double x y z, uchar/uint lists
 std::string encode_off(const Mesh& mesh);
-std::string encode_stl(const Mesh& mesh);  // binary, float32, normals computed
-std::string encode_glb(const Mesh& mesh);  // glTF 2.0 binary, float32 POSITION, uint32 indices
+std::string encode_stl(const Mesh& mesh);                         // binary, float32, normals computed
+std::string encode_glb(const Mesh& mesh);                         // glTF 2.0 binary, float32 POSITION, uint32 indices
 std::string encode_lod_glb(const std::vector<LodLevel>& levels);  // write_lod_glb's bytes
 
 // ---- errors --------------------------------------------------------------------------------------

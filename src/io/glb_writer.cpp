@@ -49,12 +49,9 @@ public:
             for (const Triangle& t : mesh.faces)
                 for (uint32_t i : t) append_le(bin_, i);
             primitive["indices"] = accessors_.size();
-            views_.push_back(
-                {{"buffer", 0}, {"byteOffset", idx_offset}, {"byteLength", nf * 12}, {"target", 34963}});
-            accessors_.push_back({{"bufferView", views_.size() - 1},
-                                  {"componentType", 5125},
-                                  {"count", nf * 3},
-                                  {"type", "SCALAR"}});
+            views_.push_back({{"buffer", 0}, {"byteOffset", idx_offset}, {"byteLength", nf * 12}, {"target", 34963}});
+            accessors_.push_back(
+                {{"bufferView", views_.size() - 1}, {"componentType", 5125}, {"count", nf * 3}, {"type", "SCALAR"}});
             primitive["mode"] = 4;
         } else {
             // Without faces the positions are written as points (an unindexed triangle list would

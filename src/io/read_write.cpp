@@ -176,8 +176,7 @@ std::string extensions(bool (*keep)(MeshFormat)) {
     return s;
 }
 
-Mesh read_bytes(const std::string& path, std::string_view data, MeshFormat format, bool in_memory,
-                ReadReport* report) {
+Mesh read_bytes(const std::string& path, std::string_view data, MeshFormat format, bool in_memory, ReadReport* report) {
     if (!is_readable(format))
         io::fail(ErrorKind::unsupported, path, "unknown mesh format (expected " + readable_extensions() + ")");
     if (data.empty()) io::parse_error(path, "empty file");

@@ -47,10 +47,10 @@ inline const char* parse_int(const char* p, const char* end, long long& out) {
 
 // ---- text scanning -------------------------------------------------------------------------------
 
+using ascii::iequals;
 using ascii::is_blank;
 using ascii::is_newline;
 using ascii::is_space;
-using ascii::iequals;
 
 // A cursor over text that counts lines. Line ends are "\n", "\r\n" and a lone "\r". Optionally a
 // comment character (rest of the line ignored) and '\' line continuation (OBJ).

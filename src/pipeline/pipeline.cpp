@@ -29,7 +29,8 @@ void encode_prepared(EncodeResult& r, const EncodeOptions& options) {
     r.progressive = simplify(r.prepared.mesh, options.engine);
     r.times.simplify = seconds_since(t);
     t = SteadyClock::now();
-    r.tokens = serialize(r.progressive, Vocabulary::for_scheme(options.scheme, options.bins), options.max_tokens, &r.stats);
+    r.tokens =
+        serialize(r.progressive, Vocabulary::for_scheme(options.scheme, options.bins), options.max_tokens, &r.stats);
     r.times.serialize = seconds_since(t);
 }
 
@@ -48,7 +49,8 @@ void finish_checked(CheckedEncode& c, const EncodeOptions& options, const CheckO
     try {
         const QuantizedMesh expected =
             r.stats.truncated() ? reconstruct(r.progressive, r.stats.vsplits) : r.prepared.mesh;
-        const VerifyResult v = verify_roundtrip(r.tokens, Vocabulary::for_scheme(options.scheme, options.bins), expected);
+        const VerifyResult v =
+            verify_roundtrip(r.tokens, Vocabulary::for_scheme(options.scheme, options.bins), expected);
         c.verified = v.exact;
         if (!v.exact) c.detail = v.problem.empty() ? "the decoded mesh differs" : v.problem;
     } catch (const Error& e) {  // our own sequence does not replay: that is a mismatch too
@@ -123,8 +125,8 @@ EncodeResult encode_file(const std::string& path, const EncodeOptions& options) 
     return r;
 }
 
-VerifyResult verify_roundtrip(const std::vector<Token>& tokens, const Vocabulary& vocab,
-                              const QuantizedMesh& expected, bool check_levels) {
+VerifyResult verify_roundtrip(const std::vector<Token>& tokens, const Vocabulary& vocab, const QuantizedMesh& expected,
+                              bool check_levels) {
     VerifyResult v;
     Decoder d(vocab);
     for (size_t i = 0; i < tokens.size(); ++i) {

@@ -63,8 +63,7 @@ void check_indices(const std::vector<Triangle>& faces, size_t vertex_count) {
         for (uint32_t v : faces[f])
             if (v >= vertex_count)
                 throw Error(ErrorKind::invalid_argument, "face " + std::to_string(f) + " uses vertex " +
-                                                             std::to_string(v) + " of " +
-                                                             std::to_string(vertex_count));
+                                                             std::to_string(v) + " of " + std::to_string(vertex_count));
 }
 
 void check_bins(uint32_t bins) {
@@ -164,7 +163,8 @@ bool repair_by_cutting(Prepared& out, std::vector<Triangle> faces, std::vector<u
         }
         std::vector<GridPoint> positions = out.mesh.positions;
         for (uint32_t v : cut.copy_of) positions.push_back(positions[v]);
-        const topology::NudgeResult moved = topology::nudge(positions, cut_faces, cut.copy_of, out.mesh.bins, kMaxNudge);
+        const topology::NudgeResult moved =
+            topology::nudge(positions, cut_faces, cut.copy_of, out.mesh.bins, kMaxNudge);
         if (!moved.ok) {
             // Drop the faces of the copies that cannot move and cut again. Face f of the cut mesh is
             // face f of `faces` as long as the removal rule removed nothing.

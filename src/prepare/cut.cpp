@@ -73,12 +73,10 @@ CutResult cut(std::vector<Triangle>& faces, size_t vertex_count, const std::vect
     const uint32_t n = uint32_t(faces.size() * 3);
     // Two corners of one input vertex: the faces were joined there before quantization.
     auto genuine = [&](uint32_t h, uint32_t o) {
-        return source[h] == source[o - o % 3 + (o % 3 + 1) % 3] &&
-               source[h - h % 3 + (h % 3 + 1) % 3] == source[o];
+        return source[h] == source[o - o % 3 + (o % 3 + 1) % 3] && source[h - h % 3 + (h % 3 + 1) % 3] == source[o];
     };
     auto same_source = [&](uint32_t h, uint32_t o) {  // h and o run the edge the same way
-        return source[h] == source[o] &&
-               source[h - h % 3 + (h % 3 + 1) % 3] == source[o - o % 3 + (o % 3 + 1) % 3];
+        return source[h] == source[o] && source[h - h % 3 + (h % 3 + 1) % 3] == source[o - o % 3 + (o % 3 + 1) % 3];
     };
     auto joined_in_input = [&](uint32_t h, uint32_t o) {
         return tail(faces, h) == tail(faces, o) ? same_source(h, o) : genuine(h, o);
@@ -230,7 +228,8 @@ CutResult cut(std::vector<Triangle>& faces, size_t vertex_count, const std::vect
                 const uint32_t h = keyed[k].second;
                 if (h == kept || h == partner[kept]) continue;
                 // The face's other half-edge at `low`: entering it if h leaves it, else leaving it.
-                const uint32_t spoke = tail(faces, h) == low ? 3 * (h / 3) + (h % 3 + 2) % 3 : 3 * (h / 3) + (h % 3 + 1) % 3;
+                const uint32_t spoke =
+                    tail(faces, h) == low ? 3 * (h / 3) + (h % 3 + 2) % 3 : 3 * (h / 3) + (h % 3 + 1) % 3;
                 const uint32_t o = partner[spoke];
                 if (o == kNone) continue;
                 partner[spoke] = partner[o] = kNone;
@@ -374,7 +373,8 @@ NudgeResult nudge(std::vector<GridPoint>& positions, const std::vector<Triangle>
     out.ok = out.stuck.empty();
     if (!out.ok)
         out.detail = std::to_string(out.stuck.size()) + " copies (the first at " + describe(start[out.stuck[0]]) +
-                     ") find no free grid cell within " + std::to_string(max_distance) + " that keeps their faces oriented";
+                     ") find no free grid cell within " + std::to_string(max_distance) +
+                     " that keeps their faces oriented";
     return out;
 }
 

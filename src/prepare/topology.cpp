@@ -21,8 +21,8 @@ std::string describe(const GridPoint& p) {
     return "(" + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + ")";
 }
 
-Rejection build_adjacency(const std::vector<Triangle>& faces, Adjacency& adj,
-                          const std::vector<GridPoint>* positions, std::string* detail) {
+Rejection build_adjacency(const std::vector<Triangle>& faces, Adjacency& adj, const std::vector<GridPoint>* positions,
+                          std::string* detail) {
     const uint32_t n = uint32_t(faces.size() * 3);
     // Sorting (edge key, half-edge) groups the half-edges of each undirected edge together.
     std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
@@ -46,8 +46,8 @@ Rejection build_adjacency(const std::vector<Triangle>& faces, Adjacency& adj,
         } else {
             if (detail)
                 *detail = "edge " + describe_vertex(uint32_t(keyed[i].first >> 32), positions) + "-" +
-                          describe_vertex(uint32_t(keyed[i].first), positions) + " has " +
-                          std::to_string(j - i) + " faces";
+                          describe_vertex(uint32_t(keyed[i].first), positions) + " has " + std::to_string(j - i) +
+                          " faces";
             return Rejection::non_manifold_edge;
         }
         i = j;

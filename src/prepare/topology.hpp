@@ -22,8 +22,8 @@ struct Adjacency {
 
 // Pairs half-edges by undirected edge. Fails with non_manifold_edge when an edge has > 2 faces.
 // `positions` (optional) only serves the detail message.
-Rejection build_adjacency(const std::vector<Triangle>& faces, Adjacency& adj,
-                          const std::vector<GridPoint>* positions, std::string* detail);
+Rejection build_adjacency(const std::vector<Triangle>& faces, Adjacency& adj, const std::vector<GridPoint>* positions,
+                          std::string* detail);
 
 // Every vertex's faces must form one fan. Needs build_adjacency's result; orientation may be mixed.
 Rejection check_vertex_fans(const std::vector<Triangle>& faces, size_t vertex_count, const Adjacency& adj,

@@ -67,9 +67,7 @@ void LodCursor::seek(size_t k) {
 const std::vector<GridPoint>& LodCursor::positions() const { return state_->mesh.positions(); }
 const std::vector<Triangle>& LodCursor::faces() const { return state_->mesh.faces(); }
 const ProgressiveMesh& LodCursor::progressive() const { return state_->pm; }
-QuantizedMesh LodCursor::mesh() const {
-    return QuantizedMesh{state_->pm.base.bins, positions(), faces()};
-}
+QuantizedMesh LodCursor::mesh() const { return QuantizedMesh{state_->pm.base.bins, positions(), faces()}; }
 
 QuantizedMesh reconstruct(const ProgressiveMesh& pm, size_t level) {
     LodCursor cursor(pm);
@@ -96,8 +94,7 @@ std::vector<std::array<GridPoint, 3>> canonical_faces(const QuantizedMesh& m) {
 }  // namespace
 
 bool same_mesh(const QuantizedMesh& a, const QuantizedMesh& b) {
-    if (a.bins != b.bins || a.faces.size() != b.faces.size() || a.positions.size() != b.positions.size())
-        return false;
+    if (a.bins != b.bins || a.faces.size() != b.faces.size() || a.positions.size() != b.positions.size()) return false;
     return canonical_faces(a) == canonical_faces(b);
 }
 

@@ -212,7 +212,8 @@ void ReplayMesh::prefetch_slots(const VSplit& split) const {
 void ReplayMesh::prefetch_star(SplitIds ids, int depth) const {
     if (depth == 3) {
         if (ids.s != kNil)
-            for (const uint32_t* c = corners_.begin(ids.s); c != corners_.end(ids.s); ++c) __builtin_prefetch(&faces_[*c / 3]);
+            for (const uint32_t* c = corners_.begin(ids.s); c != corners_.end(ids.s); ++c)
+                __builtin_prefetch(&faces_[*c / 3]);
         return;
     }
     for (uint32_t v : {ids.s, ids.l, ids.r}) {

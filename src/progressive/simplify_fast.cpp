@@ -191,7 +191,7 @@ private:
         });
         if (common != size_t(record.has_l) + size_t(record.has_r)) return Verdict::topology;
         if (record.has_l && record.has_r) {
-            if (s_border && t_border) return Verdict::topology;                 // would pinch the surface
+            if (s_border && t_border) return Verdict::topology;  // would pinch the surface
             if (s_degree == 3 && t_degree == 3 && !s_border && !t_border) return Verdict::topology;  // tetrahedron
         } else {
             // A lone triangle (all three edges on the border) is as coarse as an open part gets.

@@ -91,11 +91,10 @@ ProgressiveMesh simplify_reference(const QuantizedMesh& mesh, SimplifyReport& re
     SurfaceMesh sm = build_from_soup(mesh);
     EndpointPolicies policies(sm);
     SMS::Bounded_normal_change_placement<EndpointPolicies> placement(policies);
-    return record_edge_collapse(sm, StopAtTriangle{},
-                                CGAL::parameters::edge_is_constrained_map(NoConstrainedEdge{})
-                                    .get_cost(policies)
-                                    .get_placement(placement),
-                                mesh.bins, start, report);
+    return record_edge_collapse(
+        sm, StopAtTriangle{},
+        CGAL::parameters::edge_is_constrained_map(NoConstrainedEdge{}).get_cost(policies).get_placement(placement),
+        mesh.bins, start, report);
 }
 
 }  // namespace pmtok

@@ -13,7 +13,8 @@ SurfaceMesh build_surface_mesh(const QuantizedMesh& mesh) {
     SurfaceMesh sm;
     sm.reserve(SurfaceMesh::size_type(nv), SurfaceMesh::size_type(m.edges()), SurfaceMesh::size_type(nf));
     for (const GridPoint& p : mesh.positions) sm.add_vertex(Kernel::Point_3(p[0], p[1], p[2]));
-    for (uint32_t c : m.edge_corner) sm.add_edge(VertexIndex(m.corners[c].vertex), VertexIndex(m.corners[CornerMesh::next(c)].vertex));
+    for (uint32_t c : m.edge_corner)
+        sm.add_edge(VertexIndex(m.corners[c].vertex), VertexIndex(m.corners[CornerMesh::next(c)].vertex));
     auto halfedge_of = [&](uint32_t c) {
         const HalfedgeIndex h = sm.halfedge(EdgeIndex(m.corners[c].edge));
         return m.edge_corner[m.corners[c].edge] == c ? h : sm.opposite(h);

@@ -63,7 +63,8 @@ ProgressiveMesh transform_positions(const ProgressiveMesh& pm, const GridTransfo
     }
     for (int a = 0; a < 3; ++a)
         if (!std::isfinite(t.scale[a]) || !(t.scale[a] > 0) || !std::isfinite(t.shift[a]))
-            throw Error(ErrorKind::invalid_argument, "the transform's scale must be positive and finite, and its shift finite");
+            throw Error(ErrorKind::invalid_argument,
+                        "the transform's scale must be positive and finite, and its shift finite");
     const Mover move{t, bins};
     // Every position the finest mesh has is in M0 or is some split's t, exactly once; the old and new
     // position of each are kept side by side to find a merge.

@@ -74,7 +74,8 @@ int64_t coarse_index(const Vocabulary& vocab, const GridOffset& c) {
 
 GridOffset coarse_of(const Vocabulary& vocab, uint32_t index) {
     const int32_t side = int32_t(2 * vocab.coarse_radius + 1), r = int32_t(vocab.coarse_radius);
-    const int32_t centre = side * side * side / 2, cell = int32_t(index) >= centre ? int32_t(index) + 1 : int32_t(index);
+    const int32_t centre = side * side * side / 2,
+                  cell = int32_t(index) >= centre ? int32_t(index) + 1 : int32_t(index);
     return {cell / (side * side) - r, (cell / side) % side - r, cell % side - r};
 }
 

@@ -76,8 +76,7 @@ std::vector<T> parse_npy(const std::string& bytes, const std::string& name, cons
         for (const char c : header)
             if (static_cast<unsigned char>(c) >= 0x80) fail(ErrorKind::parse, name, "npy header is not ASCII");
     const NpyHeader h = parse_npy_header(header, name);
-    if (h.descr != descr)
-        fail(ErrorKind::parse, name, "npy dtype is '" + h.descr + "', expected '" + descr + "'");
+    if (h.descr != descr) fail(ErrorKind::parse, name, "npy dtype is '" + h.descr + "', expected '" + descr + "'");
     if (h.fortran_order) fail(ErrorKind::parse, name, "npy array is in Fortran order");
     if (h.shape.size() != 1)
         fail(ErrorKind::parse, name, "npy array has " + std::to_string(h.shape.size()) + " dimensions, expected 1");

@@ -59,7 +59,9 @@ public:
     }
 
 private:
-    [[noreturn]] void bad(const std::string& what) const { throw Error(ErrorKind::parse, name_ + ": npy header: " + what); }
+    [[noreturn]] void bad(const std::string& what) const {
+        throw Error(ErrorKind::parse, name_ + ": npy header: " + what);
+    }
     char peek() const { return i_ < s_.size() ? s_[i_] : '\0'; }
     void skip_ws() {
         while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t')) ++i_;

@@ -146,9 +146,11 @@ TokenFile parse_json(const std::string& bytes, const std::string& name) {
     for (size_t i = 0; i < tokens.size(); ++i) {
         const nlohmann::json& t = tokens[i];
         if (!t.is_number_unsigned())
-            fail(ErrorKind::parse, name, "token " + std::to_string(i) + " (" + t.dump() + ") is not a non-negative integer");
+            fail(ErrorKind::parse, name,
+                 "token " + std::to_string(i) + " (" + t.dump() + ") is not a non-negative integer");
         const uint64_t v = t.get<uint64_t>();
-        if (v > 65535) fail(ErrorKind::parse, name, "token " + std::to_string(i) + " " + std::to_string(v) + " exceeds 65535");
+        if (v > 65535)
+            fail(ErrorKind::parse, name, "token " + std::to_string(i) + " " + std::to_string(v) + " exceeds 65535");
         f.tokens.push_back(Token(v));
     }
     if (j.contains("stats") && !j["stats"].is_null()) {
@@ -242,7 +244,8 @@ TokenFile parse_token_file(const std::string& bytes, const std::string& name, ui
         case TokenFormat::npy:
         case TokenFormat::txt: {
             TokenFile f;
-            f.tokens = detect_token_format(bytes) == TokenFormat::npy ? parse_npy_u16(bytes, name) : parse_txt(bytes, name);
+            f.tokens =
+                detect_token_format(bytes) == TokenFormat::npy ? parse_npy_u16(bytes, name) : parse_txt(bytes, name);
             f.vocab = vocabulary_of_bare_tokens(f.tokens, name, bins);
             return f;
         }

@@ -42,11 +42,13 @@ Vocabulary Vocabulary::compact(uint32_t bins) {
     v.digit_base = kCompactDigitBase;
     v.delta_radius = kCompactDeltaRadius;
     v.coarse_radius = kCompactCoarseRadius;
-    const uint32_t low = 6 + bins, high = low + v.digit_base, delta = high + v.digit_base, coarse = delta + v.delta_count();
+    const uint32_t low = 6 + bins, high = low + v.digit_base, delta = high + v.digit_base,
+                   coarse = delta + v.delta_count();
     if (coarse + v.coarse_count() > 65536)
-        throw Error(ErrorKind::invalid_argument, "vocabulary: the compact scheme's ids exceed 16 bits for " +
-                                                     std::to_string(bins) + " bins");
-    v.low_offset = Token(low), v.high_offset = Token(high), v.delta_offset = Token(delta), v.coarse_offset = Token(coarse);
+        throw Error(ErrorKind::invalid_argument,
+                    "vocabulary: the compact scheme's ids exceed 16 bits for " + std::to_string(bins) + " bins");
+    v.low_offset = Token(low), v.high_offset = Token(high), v.delta_offset = Token(delta),
+    v.coarse_offset = Token(coarse);
     v.validate();
     return v;
 }
@@ -66,7 +68,8 @@ Vocabulary Vocabulary::coordinates_first(uint32_t bins) {
     Vocabulary v;
     v.bins = bins;
     v.coord_offset = 0;
-    v.pad = Token(bins), v.bos = Token(bins + 1), v.eos = Token(bins + 2), v.sep = Token(bins + 3), v.nil = Token(bins + 4);
+    v.pad = Token(bins), v.bos = Token(bins + 1), v.eos = Token(bins + 2), v.sep = Token(bins + 3),
+    v.nil = Token(bins + 4);
     v.validate();
     return v;
 }
@@ -90,7 +93,8 @@ void Vocabulary::validate() const {
         if (is_coord(special[i]))
             throw Error(ErrorKind::invalid_argument, "vocabulary: a special id falls among the coordinates");
         for (int j = 0; j < i; ++j)
-            if (special[i] == special[j]) throw Error(ErrorKind::invalid_argument, "vocabulary: two special tokens share an id");
+            if (special[i] == special[j])
+                throw Error(ErrorKind::invalid_argument, "vocabulary: two special tokens share an id");
     }
     if (scheme != Scheme::compact) return;
     if (digit_base < 2 || delta_radius < 1 || delta_radius > 15 || coarse_radius < 1 || coarse_radius > 7)
@@ -106,7 +110,8 @@ void Vocabulary::validate() const {
         const auto [lo, n] = ranges[i];
         if (lo + n > 65536) throw Error(ErrorKind::invalid_argument, "vocabulary: compact ids exceed 16 bits");
         for (Token t : special)
-            if (t >= lo && t < lo + n) throw Error(ErrorKind::invalid_argument, "vocabulary: a special id falls in a token range");
+            if (t >= lo && t < lo + n)
+                throw Error(ErrorKind::invalid_argument, "vocabulary: a special id falls in a token range");
         for (size_t j = 0; j < i; ++j)
             if (lo < ranges[j].first + ranges[j].second && ranges[j].first < lo + n)
                 throw Error(ErrorKind::invalid_argument, "vocabulary: two compact token ranges overlap");
@@ -152,8 +157,8 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
         if (name == "vertexregen") v.scheme = Scheme::vertexregen;
         else if (name == "compact") v.scheme = Scheme::compact;
         else
-            throw Error(ErrorKind::parse, "vocabulary: unknown token scheme '" + name +
-                                              "' (this pmtok reads vertexregen and compact)");
+            throw Error(ErrorKind::parse,
+                        "vocabulary: unknown token scheme '" + name + "' (this pmtok reads vertexregen and compact)");
     }
     field("bins", v.bins);
     field("pad", v.pad), field("bos", v.bos), field("eos", v.eos), field("sep", v.sep), field("nil", v.nil);
@@ -174,9 +179,8 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
 bool Vocabulary::operator==(const Vocabulary& o) const {
     return scheme == o.scheme && digit_base == o.digit_base && low_offset == o.low_offset &&
            high_offset == o.high_offset && delta_radius == o.delta_radius && delta_offset == o.delta_offset &&
-           coarse_radius == o.coarse_radius && coarse_offset == o.coarse_offset &&
-           bins == o.bins && pad == o.pad && bos == o.bos && eos == o.eos && sep == o.sep && nil == o.nil &&
-           coord_offset == o.coord_offset;
+           coarse_radius == o.coarse_radius && coarse_offset == o.coarse_offset && bins == o.bins && pad == o.pad &&
+           bos == o.bos && eos == o.eos && sep == o.sep && nil == o.nil && coord_offset == o.coord_offset;
 }
 
 }  // namespace pmtok

@@ -12,9 +12,7 @@
 
 namespace pmtok {
 
-inline uint64_t pack(const GridPoint& p) {
-    return (uint64_t(p[0]) << 32) | (uint64_t(p[1]) << 16) | uint64_t(p[2]);
-}
+inline uint64_t pack(const GridPoint& p) { return (uint64_t(p[0]) << 32) | (uint64_t(p[1]) << 16) | uint64_t(p[2]); }
 
 template <typename V>
 class FlatMap64 {

@@ -11,7 +11,8 @@
 #include <limits>
 
 #if defined(__FAST_MATH__) || defined(__ASSOCIATIVE_MATH__) || defined(__RECIPROCAL_MATH__)
-#error "pmtok must not be compiled with -ffast-math (or -fassociative-math, -freciprocal-math): token sequences would depend on the compiler"
+#error \
+    "pmtok must not be compiled with -ffast-math (or -fassociative-math, -freciprocal-math): token sequences would depend on the compiler"
 #endif
 static_assert(std::numeric_limits<double>::is_iec559, "pmtok needs IEEE-754 doubles");
 static_assert(FLT_EVAL_METHOD == 0, "pmtok needs double arithmetic rounded to double (SSE2, not x87)");

@@ -51,17 +51,18 @@ struct HugePageAllocator {
     }
     void deallocate(T* p, size_t n) {
         const size_t bytes = n * sizeof(T);
-        if (bytes >= large_block::kMinBytes)
-            large_block::deallocate(p, bytes);
-        else if (over_aligned)
-            ::operator delete(p, std::align_val_t(alignof(T)));
-        else
-            ::operator delete(p);
+        if (bytes >= large_block::kMinBytes) large_block::deallocate(p, bytes);
+        else if (over_aligned) ::operator delete(p, std::align_val_t(alignof(T)));
+        else ::operator delete(p);
     }
     template <typename U>
-    bool operator==(const HugePageAllocator<U>&) const { return true; }
+    bool operator==(const HugePageAllocator<U>&) const {
+        return true;
+    }
     template <typename U>
-    bool operator!=(const HugePageAllocator<U>&) const { return false; }
+    bool operator!=(const HugePageAllocator<U>&) const {
+        return false;
+    }
 };
 
 template <typename T>

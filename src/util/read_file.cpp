@@ -13,7 +13,9 @@
 
 namespace pmtok {
 namespace {
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(ErrorKind::io, path + ": " + what); }
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+    throw Error(ErrorKind::io, path + ": " + what);
+}
 }  // namespace
 
 std::string read_file(const std::string& path) {
@@ -34,7 +36,8 @@ std::string read_file(const std::string& path) {
 void write_file_or_stdout(const std::string& path, const std::string& bytes) {
     if (path != "-") return write_file_atomically(path, bytes);
     std::cout.flush();
-    if ((!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size()) || std::fflush(stdout) != 0)
+    if ((!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size()) ||
+        std::fflush(stdout) != 0)
         fail("-", std::string("cannot write to stdout: ") + std::strerror(errno));
 }
 

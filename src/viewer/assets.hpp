@@ -3,8 +3,8 @@
 
 namespace pmtok::viewer {
 
-extern const bool kHaveThree;       // three.js was found at configure time
-extern const char* const kPage;     // src/viewer/page.html
-extern const char* const kThreeCore, * const kThreeModule, * const kThreeLicense;  // "" without three.js
+extern const bool kHaveThree;                                                    // three.js was found at configure time
+extern const char* const kPage;                                                  // src/viewer/page.html
+extern const char *const kThreeCore, *const kThreeModule, *const kThreeLicense;  // "" without three.js
 
 }  // namespace pmtok::viewer
