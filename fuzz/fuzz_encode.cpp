@@ -1,6 +1,7 @@
 // Mesh bytes -> encode -> verify_roundtrip at small bins, with and without repair: every accepted
-// mesh must decode back exactly, at every level. Byte 0 picks bins (2..65) and repair, byte 1 the
-// format (OBJ, OFF or binary STL, the readers most mutations stay inside), the rest is the file.
+// mesh must decode back exactly, at every level. Byte 0 picks bins (2..65), repair (bit 6) and the
+// compact scheme (bit 7), byte 1 the format (OBJ, OFF or binary STL, the readers most mutations
+// stay inside), the rest is the file.
 #include <cstdint>
 #include <string_view>
 
@@ -23,6 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     pmtok::EncodeOptions o;
     o.bins = 2 + data[0] % 64;
     o.repair = data[0] & 64;
+    o.scheme = data[0] & 128 ? pmtok::Scheme::compact : pmtok::Scheme::vertexregen;
     pmtok::CheckOptions check;
     check.verify = true;
     const pmtok::CheckedEncode c = pmtok::encode_mesh_checked(mesh, o, check);
