@@ -26,20 +26,8 @@ int run_encode(const EncodeCliOptions& o) {
         !o.format.empty() ? token_format_from_string(o.format) : token_format_from_path(o.output, TokenFormat::json);
     if (o.output == "-" && format == TokenFormat::npy && ::isatty(STDOUT_FILENO))
         throw Failure(kExitUsage, "refusing to write binary npy data to a terminal; use -o FILE.npy");
-    check_single_mesh_path(o.input);
-    EncodeResult r;
-    try {
-        r = encode_file(o.input, with_repair(encode_options(o.bins, o.engine, o.max_tokens, o.scheme), o.repair));
-    } catch (const Error& e) {
-        if (e.kind() == ErrorKind::too_long)
-            throw Failure(kExitRejected,
-                          with_path(o.input, std::string("rejected: --max-tokens ") + std::to_string(o.max_tokens) +
-                                                 " cannot hold the base mesh M0 (" + e.what() + ")"));
-        throw Failure(kExitInput, with_path(o.input, e.what()));
-    }
-    if (!r.accepted())
-        throw Failure(kExitRejected, o.input + ": rejected: " + to_string(r.prepared.rejection) +
-                                         (r.prepared.detail.empty() ? "" : " (" + r.prepared.detail + ")"));
+    EncodeResult r =
+        encode_single_mesh(o.input, with_repair(encode_options(o.bins, o.engine, o.max_tokens, o.scheme), o.repair));
     TokenFile file;
     file.vocab = Vocabulary::for_scheme(scheme_from_string(o.scheme), o.bins);
     file.source = o.input;

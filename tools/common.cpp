@@ -94,6 +94,10 @@ EncodeResult encode_single_mesh(const std::string& path, const EncodeOptions& op
     try {
         r = encode_file(path, options);
     } catch (const Error& e) {
+        if (e.kind() == ErrorKind::too_long)
+            throw Failure(kExitRejected,
+                          with_path(path, std::string("rejected: --max-tokens ") + std::to_string(options.max_tokens) +
+                                              " cannot hold the base mesh M0 (" + e.what() + ")"));
         throw Failure(kExitInput, with_path(path, e.what()));
     }
     if (!r.accepted())

@@ -84,8 +84,9 @@ std::vector<InputPath> expand_mesh_inputs(const std::vector<std::string>& args);
 
 // A mesh path for single-mesh commands: rejects a directory with exit code 2.
 void check_single_mesh_path(const std::string& path);
-// The one mesh of lod and view, encoded: Failure(kExitInput) when it cannot be read (or is a
-// directory), Failure(kExitRejected) naming the reason when cleaning rejects it.
+// The one mesh of encode, lod and view, encoded: Failure(kExitInput) when it cannot be read (or is
+// a directory), Failure(kExitRejected) naming the reason when cleaning rejects it or --max-tokens
+// cannot hold M0.
 EncodeResult encode_single_mesh(const std::string& path, const EncodeOptions& options);
 
 // ---- the progress line ---------------------------------------------------------------------------
