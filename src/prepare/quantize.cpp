@@ -1,17 +1,13 @@
 #include <cmath>
 
 #include "pmtok/prepare.hpp"
+#include "prepare/frame.hpp"
 #include "util/fp.hpp"
 
 namespace pmtok {
 
 void normalize(Mesh& mesh, const Bounds& b) {
-    Vec3 center;
-    double extent = 0;
-    for (int a = 0; a < 3; ++a) {
-        center[a] = (b.min[a] + b.max[a]) / 2;
-        extent = std::max(extent, b.max[a] - b.min[a]);
-    }
+    const auto [center, extent] = normalization_frame(b);
     // Evaluated exactly as the reference writes it, so grid cells agree bit for bit. No product here or
     // in quantize_coordinate() feeds an addition, so there is nothing to contract (util/fp.hpp).
     for (Vec3& p : mesh.positions)

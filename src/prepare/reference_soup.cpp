@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "pmtok/error.hpp"
+#include "prepare/frame.hpp"
 #include "prepare/reference_soup.hpp"
 #include "util/fp.hpp"
 
@@ -47,12 +48,7 @@ bool same_cyclic_order(const Triangle& a, const Triangle& b) {
 
 // The reference scales by a precomputed 2 / extent, which rounds differently from §1's * 2 / extent.
 void normalize_as_reference(Mesh& mesh, const Bounds& b) {
-    Vec3 center;
-    double extent = 0;
-    for (int a = 0; a < 3; ++a) {
-        center[a] = (b.min[a] + b.max[a]) / 2;
-        extent = std::max(extent, b.max[a] - b.min[a]);
-    }
+    const auto [center, extent] = normalization_frame(b);
     const double scale = 2.0 / extent;
     for (Vec3& p : mesh.positions)
         for (int a = 0; a < 3; ++a) p[a] = (p[a] - center[a]) * scale;
