@@ -10,8 +10,8 @@ import json
 import re
 import sys
 
-TOOLS = ["encode_fast", "encode_cgal", "cgal_edge_collapse", "openmesh_decimater", "meshopt_simplify",
-         "build_cgal_mesh", "build_openmesh", "stage_validate", "stage_serialize", "decode", "mask"]
+TOOLS = ["encode_fast", "encode_cgal", "encode_reference", "cgal_edge_collapse", "openmesh_decimater",
+         "meshopt_simplify", "build_cgal_mesh", "build_openmesh", "stage_validate", "stage_serialize", "decode", "mask"]
 
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
@@ -111,11 +111,12 @@ def main(argv):
         ec, om, mo = get("cgal_edge_collapse", c), get("openmesh_decimater", c), get("meshopt_simplify", c)
         ecb = None if ec is None or get("build_cgal_mesh", c) is None else ec + get("build_cgal_mesh", c)
         rows.append([c, "%d" % get("encode_fast", c, "faces"), fmt_ms(fast),
-                     "%.0f" % get("encode_fast", c, "ns_per_face"), fmt_ms(get("encode_cgal", c)), fmt_ms(ec),
-                     fmt_ms(om), fmt_ms(mo), fmt_ratio(ratio(ec, fast)), fmt_ratio(ratio(ecb, fast)),
+                     "%.0f" % get("encode_fast", c, "ns_per_face"), fmt_ms(get("encode_cgal", c)),
+                     fmt_ms(get("encode_reference", c)), fmt_ms(ec), fmt_ms(om), fmt_ms(mo), fmt_ratio(ratio(ec, fast)), fmt_ratio(ratio(ecb, fast)),
                      fmt_ratio(ratio(fast, mo)), fmt_ratio(ratio(om, fast))])
     print("Encode (pmtok: simplify + serialize from the prepared mesh) and the peers' simplification to exhaustion")
-    print(table(["mesh", "faces", "fast ms", "fast ns/face", "pmtok-cgal ms", "CGAL EC ms", "OpenMesh ms",
+    print(table(["mesh", "faces", "fast ms", "fast ns/face", "pmtok-cgal ms", "pmtok-reference ms", "CGAL EC ms",
+                 "OpenMesh ms",
                  "meshopt ms", "fast vs CGAL EC", "vs CGAL EC+build", "fast / meshopt", "fast vs OpenMesh"],
                 rows, markdown))
     print("  fast vs X = X time / fast time (speed-up); fast / meshopt = slow-down; +build adds building"
@@ -128,10 +129,10 @@ def main(argv):
             continue
         rows.append([c] + ["%d" % v if v is not None else "-" for v in
                            (get(t, c, "final_faces") for t in
-                            ["encode_fast", "encode_cgal", "cgal_edge_collapse", "openmesh_decimater",
-                             "meshopt_simplify"])])
+                            ["encode_fast", "encode_cgal", "encode_reference", "cgal_edge_collapse",
+                             "openmesh_decimater", "meshopt_simplify"])])
     print("Faces left at exhaustion")
-    print(table(["mesh", "fast", "pmtok-cgal", "CGAL EC", "OpenMesh", "meshopt"], rows, markdown))
+    print(table(["mesh", "fast", "pmtok-cgal", "pmtok-reference", "CGAL EC", "OpenMesh", "meshopt"], rows, markdown))
     print()
 
     # ---- stages ----
