@@ -803,6 +803,22 @@ TEST(IoGltf, BadFiles) {
     expect_read_error(ErrorKind::parse, tmp.write("trunc.glb", glb.substr(0, glb.size() - 40)), "truncated");
     expect_read_error(ErrorKind::parse, tmp.write("trunc2.glb", glb.substr(0, 10)));
     expect_read_error(ErrorKind::parse, tmp.write("magic.glb", "glTX" + glb.substr(4)));
+    {
+        // A BIN chunk one byte longer than the file (found by fuzz_mesh_reader: tinygltf read past
+        // the end), and a chunk header cut short, with the header's length matching the file.
+        std::string overrun = glb;
+        uint32_t json_length = 0, bin_length = 0;
+        std::memcpy(&json_length, overrun.data() + 12, 4);
+        std::memcpy(&bin_length, overrun.data() + 20 + json_length, 4);
+        ++bin_length;
+        std::memcpy(&overrun[20 + json_length], &bin_length, 4);
+        expect_read_error(ErrorKind::parse, tmp.write("overrun.glb", overrun), "remain (file truncated)");
+        EXPECT_THROW(read_mesh_from_memory(overrun, MeshFormat::glb), pmtok::Error);
+        std::string cut = glb.substr(0, 20 + json_length + 4);
+        const uint32_t total = uint32_t(cut.size());
+        std::memcpy(&cut[8], &total, 4);
+        expect_read_error(ErrorKind::parse, tmp.write("cut.glb", cut), "chunk header incomplete");
+    }
     // A node cycle does not hang.
     expect_read_error(ErrorKind::parse,
                       tmp.write("cycle.gltf", replace_all(box_gltf_json(data_uri(bin)), "\"mesh\": 0}",

@@ -617,6 +617,17 @@ Mesh read_gltf(const std::string& path, std::string_view data, bool binary, bool
         if (data.size() < 20 || uint64_t(load<uint32_t>(bytes + 12)) + 20 > length) {
             parse_error(path, "GLB JSON chunk incomplete (file truncated)");
         }
+        // tinygltf (Debian's 2.5) reads a BIN chunk whose length runs past the file: check it here.
+        const uint64_t after_json = 20 + uint64_t(load<uint32_t>(bytes + 12));
+        if (after_json < length) {
+            if (length - after_json < 8) parse_error(path, "GLB chunk header incomplete (file truncated)");
+            const uint64_t chunk = load<uint32_t>(bytes + after_json);
+            if (chunk > length - after_json - 8) {
+                parse_error(path, "GLB chunk at byte " + std::to_string(after_json) + " says " + std::to_string(chunk) +
+                                      " bytes but " + std::to_string(length - after_json - 8) +
+                                      " remain (file truncated)");
+            }
+        }
     }
     const std::string_view json =
         binary ? data.substr(20, std::min<size_t>(load<uint32_t>(bytes + 12), data.size() - 20)) : data;
