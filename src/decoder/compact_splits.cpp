@@ -290,24 +290,20 @@ private:
                 if (block_has_free(block_centre(t))) allow(mask, t);
             }
             // Escapes: a plane out of reach has a free cell unless it is full.
-            allow_coords(mask, vocab_);
-            for (uint16_t x : occupancy_.full_xs()) forbid(mask, vocab_.coord(x));
+            allow_free_x(mask);
             for (int32_t x = reach_box.lo[0]; x <= reach_box.hi[0]; ++x)
                 if (!escape_x_ok(uint16_t(x))) forbid(mask, vocab_.coord(uint16_t(x)));
             return;
         }
         if (tk_ == 1) {  // likewise a column out of reach unless it is full
             const uint16_t x = pending_[0];
-            allow_coords(mask, vocab_);
-            for (uint16_t y : occupancy_.ys(x))
-                if (occupancy_.in_column(x, y) >= vocab_.bins) forbid(mask, vocab_.coord(y));
+            allow_free_y(mask, x);
             if (reach_box.has(0, x))
                 for (int32_t y = reach_box.lo[1]; y <= reach_box.hi[1]; ++y)
                     if (!escape_y_ok(x, uint16_t(y))) forbid(mask, vocab_.coord(uint16_t(y)));
             return;
         }
-        allow_coords(mask, vocab_);
-        for (uint16_t z : occupancy_.column(pending_[0], pending_[1])) forbid(mask, vocab_.coord(z));
+        allow_free_z(mask, pending_[0], pending_[1]);
         if (reach_box.has(0, pending_[0]) && reach_box.has(1, pending_[1]))
             for (int32_t z = reach_box.lo[2]; z <= reach_box.hi[2]; ++z) forbid(mask, vocab_.coord(uint16_t(z)));
     }

@@ -39,6 +39,8 @@ public:
         return c ? zs_of_[*c] : kNone;
     }
     uint32_t in_column(uint16_t x, uint16_t y) const { return uint32_t(column(x, y).size()); }
+    bool plane_has_free(uint16_t x) const { return uint64_t(count_x_[x]) < uint64_t(bins_) * bins_; }
+    bool column_has_free(uint16_t x, uint16_t y) const { return in_column(x, y) < bins_; }
 
 private:
     static uint64_t xy_key(uint16_t x, uint16_t y) { return (uint64_t(x) << 16) | y; }

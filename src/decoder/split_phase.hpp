@@ -39,6 +39,11 @@ protected:
     bool grid_full() const {
         return uint64_t(mesh_.positions().size()) >= uint64_t(vocab_.bins) * vocab_.bins * vocab_.bins;
     }
+    // The coordinate tokens that can spell a free cell as a new point, one coordinate at a time:
+    // x whose plane has a free cell, then y whose column has one, then a free z.
+    void allow_free_x(uint64_t* mask) const;
+    void allow_free_y(uint64_t* mask, uint16_t x) const;
+    void allow_free_z(uint64_t* mask, uint16_t x, uint16_t y) const;
     // Records the split of vertex ids s, l, r (l, r may be kNil) to new position t, and applies it.
     void apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t);
 

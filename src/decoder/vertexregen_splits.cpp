@@ -68,18 +68,9 @@ public:
             case 2:
                 for (uint16_t z : occupancy_.column(pending_[0], pending_[1])) allow(mask, vocab_.coord(z));
                 return;
-            case 9:  // every x but those whose plane is full
-                allow_coords(mask, vocab_);
-                for (uint16_t x : occupancy_.full_xs()) forbid(mask, vocab_.coord(x));
-                return;
-            case 10:  // every y but those whose column is full
-                allow_coords(mask, vocab_);
-                for (uint16_t y : occupancy_.ys(pending_[9]))
-                    if (occupancy_.in_column(pending_[9], y) >= vocab_.bins) forbid(mask, vocab_.coord(y));
-                return;
-            default:  // 11: every z not taken
-                allow_coords(mask, vocab_);
-                for (uint16_t z : occupancy_.column(pending_[9], pending_[10])) forbid(mask, vocab_.coord(z));
+            case 9: return allow_free_x(mask);
+            case 10: return allow_free_y(mask, pending_[9]);
+            default: return allow_free_z(mask, pending_[9], pending_[10]);
         }
     }
 
@@ -124,11 +115,9 @@ private:
             case 6:
             case 7:
             case 8: return (found_ = match_ring(6, c, l_)) != kNil ? DecodeError::none : DecodeError::r_not_neighbor;
-            case 9:
-                return uint64_t(occupancy_.in_plane(c)) < uint64_t(vocab_.bins) * vocab_.bins ? DecodeError::none
-                                                                                              : DecodeError::t_occupied;
+            case 9: return occupancy_.plane_has_free(c) ? DecodeError::none : DecodeError::t_occupied;
             case 10:
-                return occupancy_.in_column(pending_[9], c) < vocab_.bins ? DecodeError::none : DecodeError::t_occupied;
+                return occupancy_.column_has_free(pending_[9], c) ? DecodeError::none : DecodeError::t_occupied;
             default:
                 return mesh_.find({pending_[9], pending_[10], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
         }
