@@ -65,15 +65,16 @@ from .errors import (
 PAD, BOS, EOS, SEP, NIL, COORD_OFFSET = 0, 1, 2, 3, 4, 5
 
 
-def levels(tokens, *, bins=128, every=1):
+def levels(tokens, *, bins=128, every=1, scheme="vertexregen"):
     """Yields the mesh at every level, M0 first, as ``(grid_vertices, faces)``.
 
     ``every`` > 1 yields every ``every``-th level (and always the last). Each level is rebuilt from
-    the previous one in time proportional to the splits in between, not to the mesh size.
+    the previous one in time proportional to the splits in between, not to the mesh size. ``scheme``
+    is the tokens' layout ("vertexregen" or "compact").
     """
     if every < 1:
         raise ValueError("every: must be at least 1")
-    pm = ProgressiveMesh.from_tokens(tokens, bins)
+    pm = ProgressiveMesh.from_tokens(tokens, bins, scheme=scheme)
     n = pm.num_splits
     for k in range(0, n + 1, every):
         yield pm.level(k)
@@ -81,7 +82,7 @@ def levels(tokens, *, bins=128, every=1):
         yield pm.level(n)
 
 
-def plot_levels(tokens, k=5, *, bins=128):
+def plot_levels(tokens, k=5, *, bins=128, scheme="vertexregen"):
     """Draws ``k`` levels of detail side by side and returns the matplotlib ``Figure``.
 
     The levels are those ``pmtok lod --levels k`` writes: level ``round(i * n / (k - 1))`` for
@@ -89,14 +90,14 @@ def plot_levels(tokens, k=5, *, bins=128):
     (coinciding levels are merged). Each axes is 3-D, titled ``"level L: F faces"``, in grid
     coordinates with equal aspect. Needs matplotlib (Debian ``python3-matplotlib``), imported only
     here; the figure is not attached to pyplot, so it works without a display
-    (``fig.savefig("levels.png")``).
+    (``fig.savefig("levels.png")``). ``scheme`` is the tokens' layout, as in ``levels``.
     """
     if k < 1:
         raise ValueError("k: must be at least 1")
     from matplotlib.figure import Figure  # lazily: import pmtok must not need matplotlib
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    pm = ProgressiveMesh.from_tokens(tokens, bins)
+    pm = ProgressiveMesh.from_tokens(tokens, bins, scheme=scheme)
     chosen = pm.evenly_spaced_levels(k)
     face_counts = pm.level_face_counts()
     fig = Figure(figsize=(3 * len(chosen), 3.2))

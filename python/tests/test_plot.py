@@ -62,3 +62,13 @@ def test_the_figure_renders_to_png(bunny_tokens, tmp_path):
 def test_import_pmtok_does_not_import_matplotlib():
     code = "import sys, pmtok; assert 'matplotlib' not in sys.modules, 'matplotlib imported'"
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_compact_tokens_plot_and_yield_the_same_levels(bunny_tokens):
+    compact = pmtok.encode_file(str(DATA / "bunny.obj"), scheme="compact").tokens
+    assert [ax.get_title() for ax in pmtok.plot_levels(compact, 3, scheme="compact").get_axes()] == \
+        [ax.get_title() for ax in pmtok.plot_levels(bunny_tokens, 3).get_axes()]
+    for (v, f), (cv, cf) in zip(pmtok.levels(bunny_tokens, every=500), pmtok.levels(compact, every=500, scheme="compact")):
+        assert np.array_equal(v, cv) and np.array_equal(f, cf)
+    with pytest.raises(pmtok.InvalidSequenceError):
+        pmtok.plot_levels(compact, 3)  # read as vertexregen
