@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Units per second of pmtok.dask with 1..N workers against `pmtok dataset --jobs 1..N` on the same
-units, and Dask's overhead per shard. A benchmark, not a test: it prints figures and ratios and
+"""Units per second of pmtok.dask with 1..N workers against `pmtok dataset --jobs 1..N` and against
+N independent `pmtok dataset --shard K/N` processes on the same units, and Dask's overhead per shard. A benchmark, not a test: it prints figures and ratios and
 asserts nothing about time (docs/performance.md, *Distributed builds*).
 
 usage: PYTHONPATH=build/python /usr/bin/python3 bench/dask_bench.py [--corpus DIR] [--augment 4]
@@ -78,6 +78,20 @@ def main():
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime), None, None
 
+        def run_slices(n, out):
+            # N independent `pmtok dataset --shard K/N` processes at once: no coordination at all, so
+            # their speed-up over one is what this machine gives N-way work (the ceiling for the others).
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.monotonic()
+            runs = [subprocess.Popen([a.cli, "dataset", *inputs, "--out", str(out / str(k)), *cli_options,
+                                      "--shard", f"{k}/{n}"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                    for k in range(n)]
+            for r in runs:
+                r.wait()
+            wall = time.monotonic() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime), None, None
+
         def run_dask(n, out):
             start_up, cluster = timed(lambda: pmtok.dask.local_cluster(n))
             with cluster, distributed.Client(cluster) as client:
@@ -91,18 +105,20 @@ def main():
         # Rounds of every configuration, so that a change of the machine's load touches all of them alike.
         best = {}
         for r in range(a.repeat):
-            for kind, run in (("cli", run_cli), ("dask", run_dask)):
+            for kind, run in (("cli", run_cli), ("slices", run_slices), ("dask", run_dask)):
                 for n in range(1, a.workers + 1):
                     out = scratch / f"{kind}-{n}-{r}"
                     load = os.getloadavg()[0]
                     result = run(n, out) + (load,)
-                    outputs.append(out)
+                    if kind != "slices":  # N separate datasets: not comparable bytes
+                        outputs.append(out)
                     if (kind, n) not in best or result[0] < best[(kind, n)][0]:
                         best[(kind, n)] = result
         for (kind, n), (wall, cpu, start_up, work, load) in sorted(best.items()):
-            name = f"pmtok dataset --jobs {n}" if kind == "cli" else f"pmtok.dask, {n} worker{'s' if n > 1 else ''} "
-            extra = "" if kind == "cli" else f"; cluster start-up {start_up:.1f} s not counted; shards' own work {work:.2f} s"
-            print(f"  {name:24} {wall:7.2f} s {units / wall:7.1f} units/s  CPU {cpu:6.2f} s "
+            name = {"cli": f"pmtok dataset --jobs {n}", "slices": f"{n} x pmtok dataset --shard K/{n}",
+                    "dask": f"pmtok.dask, {n} worker{'s' if n > 1 else ''} "}[kind]
+            extra = "" if kind != "dask" else f"; cluster start-up {start_up:.1f} s not counted; shards' own work {work:.2f} s"
+            print(f"  {name:31} {wall:7.2f} s {units / wall:7.1f} units/s  CPU {cpu:6.2f} s "
                   f"(load {load:.1f}{extra})")
         same = all(dataset_bytes(o) == dataset_bytes(outputs[0]) for o in outputs[1:])
         print(f"  every output the same bytes: {'yes' if same else 'NO'}")
@@ -111,6 +127,9 @@ def main():
         print("ratios:")
         print(f"  speed-up, {top} workers over 1:       {wall[('dask', 1)] / wall[('dask', top)]:.2f}  (target >= {0.9 * top:.1f})")
         print(f"  speed-up, --jobs {top} over --jobs 1:  {wall[('cli', 1)] / wall[('cli', top)]:.2f}")
+        ceiling = wall[("slices", 1)] / wall[("slices", top)]
+        print(f"  speed-up, {top} independent processes over 1 (this machine's ceiling): {ceiling:.2f}")
+        print(f"  pmtok.dask's speed-up over the ceiling: {wall[('dask', 1)] / wall[('dask', top)] / ceiling:.3f}")
         for n in range(1, top + 1):
             print(f"  units/s of pmtok.dask over pmtok dataset, {n}: {wall[('cli', n)] / wall[('dask', n)]:.3f}")
         # What the speed-up would be if every worker had a core of its own: the share of the workers'
