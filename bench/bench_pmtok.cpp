@@ -107,7 +107,8 @@ void encode(benchmark::State& state, Case* c, pmtok::Engine engine) {
     state.counters["collapse_ns_per_face"] = Counter(collapse * 1e9 / face_iterations);
 }
 
-// check_oriented_manifold alone: simplify() runs it on every call.
+// check_oriented_manifold alone: what validating a mesh costs on its own (the decoder runs it on M0; simplify()
+// checks its preconditions while building its corner table instead).
 void stage_validate(benchmark::State& state, Case* c) {
     use(*c);
     const auto& meshes = c->meshes();
