@@ -246,6 +246,36 @@ TEST(LodCursor, SeekMovesBothWays) {
     EXPECT_TRUE(same_mesh(reconstruct(pm, pm.splits.size() / 2), middle));
 }
 
+// last_step() is all a viewer needs: M's faces with each step's moved corners set back to its s
+// (and the faces it appended dropped) give every level exactly, and setting them to t goes forward.
+TEST(LodCursor, LastStepsReplayEveryLevelByHand) {
+    for (const Mesh& m : {gen::icosphere(2), gen::grid(6), gen::torus(8, 5)}) {
+        const ProgressiveMesh pm = simplify(prepared(m));
+        LodCursor cursor(pm);
+        EXPECT_THROW(cursor.last_step(), Error);
+        std::vector<LodCursor::Step> steps;
+        std::vector<std::vector<Triangle>> levels{cursor.faces()};
+        while (cursor.refine()) {
+            steps.push_back(cursor.last_step());
+            EXPECT_EQ(steps.back().t, pm.base.positions.size() + steps.size() - 1);
+            levels.push_back(cursor.faces());
+        }
+        std::vector<Triangle> faces = cursor.faces();
+        auto set = [&](const LodCursor::Step& step, uint32_t v) {
+            for (uint32_t c : step.moved_corners) faces[c / 3][c % 3] = v;
+        };
+        for (size_t k = steps.size(); k-- > 0;) {
+            set(steps[k], steps[k].s);
+            ASSERT_EQ(std::vector<Triangle>(faces.begin(), faces.begin() + long(levels[k].size())), levels[k]) << k;
+        }
+        for (size_t k = 0; k < steps.size(); ++k) {
+            set(steps[k], steps[k].t);
+            ASSERT_EQ(std::vector<Triangle>(faces.begin(), faces.begin() + long(levels[k + 1].size())), levels[k + 1])
+                << k;
+        }
+    }
+}
+
 TEST(LodCursor, RejectsAnInvalidBase) {
     QuantizedMesh bad = tetra();
     std::swap(bad.faces[0][1], bad.faces[0][2]);

@@ -99,6 +99,16 @@ public:
     QuantizedMesh mesh() const;
     const ProgressiveMesh& progressive() const;
 
+    // What the split of the current level did: its s and t (vertex numbers) and the corners
+    // (3 * face + i) of older faces it moved from s to t, in no order; undoing it moves them back.
+    // With the faces it appended, a viewer can step between levels without the split rule.
+    // Throws pmtok::Error(invalid_argument) at level 0.
+    struct Step {
+        uint32_t s = 0, t = 0;
+        std::vector<uint32_t> moved_corners;
+    };
+    Step last_step() const;
+
 private:
     struct State;
     std::unique_ptr<State> state_;

@@ -67,6 +67,15 @@ void LodCursor::seek(size_t k) {
 const std::vector<GridPoint>& LodCursor::positions() const { return state_->mesh.positions(); }
 const std::vector<Triangle>& LodCursor::faces() const { return state_->mesh.faces(); }
 const ProgressiveMesh& LodCursor::progressive() const { return state_->pm; }
+LodCursor::Step LodCursor::last_step() const {
+    if (level() == 0) throw Error(ErrorKind::invalid_argument, "LodCursor::last_step: no split at level 0");
+    Step step;
+    step.s = state_->mesh.last_s();
+    step.t = uint32_t(positions().size() - 1);
+    state_->mesh.last_moved_corners(step.moved_corners);
+    return step;
+}
+
 QuantizedMesh LodCursor::mesh() const { return QuantizedMesh{state_->pm.base.bins, positions(), faces()}; }
 
 QuantizedMesh reconstruct(const ProgressiveMesh& pm, size_t level) {

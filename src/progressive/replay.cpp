@@ -255,16 +255,22 @@ void ReplayMesh::apply(uint32_t s, uint32_t l, uint32_t r, const GridPoint& t) {
     undo_.push_back({s, added});
 }
 
+void ReplayMesh::last_moved_corners(std::vector<uint32_t>& out) const {
+    out.clear();
+    const uint32_t tv = uint32_t(positions_.size() - 1);
+    // t's corners, except those of the faces the split added (the last ones).
+    const uint32_t added_from = uint32_t(3 * (faces_.size() - undo_.back().added_faces));
+    for (const uint32_t* c = corners_.begin(tv); c != corners_.end(tv); ++c)
+        if (*c < added_from) out.push_back(*c);
+}
+
 void ReplayMesh::undo() {
     scratch_vertex_ = kNil;
+    last_moved_corners(moved_);  // copied out: a push to s may move the pool under t's list
     const Undo u = undo_.back();
     undo_.pop_back();
     const uint32_t tv = uint32_t(positions_.size() - 1);
-    // t's corners go back to s, except those of the faces the split added (the last ones).
-    const uint32_t added_from = uint32_t(3 * (faces_.size() - u.added_faces));
-    for (uint32_t i = 0; i < corners_.size(tv); ++i) {
-        const uint32_t c = corners_.begin(tv)[i];  // re-read: a push to s may move the pool
-        if (c >= added_from) continue;
+    for (uint32_t c : moved_) {
         faces_[c / 3][c % 3] = u.s;
         corners_.push(u.s, c);
     }

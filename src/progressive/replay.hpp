@@ -90,6 +90,10 @@ public:
     size_t apply(const VSplit* splits, size_t n);
     // Undoes the most recent split.
     void undo();
+    // The most recent split's s, and the corners (3 * face + i) it moved from s to t, in no order.
+    // Precondition: applied() > 0.
+    uint32_t last_s() const { return undo_.back().s; }
+    void last_moved_corners(std::vector<uint32_t>& out) const;
 
     // True when the faces around v form one fan with manifold, consistently oriented edges.
     bool vertex_is_manifold(uint32_t v) const;
@@ -127,6 +131,7 @@ private:
     FlatMap64<uint32_t> index_;
     HugeVector<Undo> undo_;
     mutable std::vector<Wedge> scratch_;
+    std::vector<uint32_t> moved_;  // undo()'s corners to move back
     mutable uint32_t scratch_vertex_ = kNil;  // whose wedges scratch_ holds; reset by every change
 };
 
