@@ -505,3 +505,21 @@ TEST(Truncate, EqualsSerializingWithTheBudget) {
                                      "");
     }
 }
+
+// Level k's count is the length of the sequence of M0 and the first k splits, in either scheme.
+TEST(LevelTokenCounts, EachIsTheLengthOfThatLevelsSequence) {
+    for (const Mesh& m : {gen::icosphere(2), gen::grid(6), gen::torus(8, 5)}) {
+        const ProgressiveMesh pm = encode_generated(m, 64);
+        for (Scheme scheme : {Scheme::vertexregen, Scheme::compact}) {
+            SCOPED_TRACE(to_string(scheme));
+            const std::vector<size_t> counts = level_token_counts(pm, scheme);
+            ASSERT_EQ(counts.size(), pm.splits.size() + 1);
+            EXPECT_EQ(counts[0], 3 + 9 * pm.base.faces.size());
+            const Vocabulary vocab = Vocabulary::for_scheme(scheme, 64);
+            for (size_t k = 0; k <= pm.splits.size(); ++k) {
+                const ProgressiveMesh level{pm.base, std::vector<VSplit>(pm.splits.begin(), pm.splits.begin() + long(k))};
+                ASSERT_EQ(counts[k], serialize(level, vocab).size()) << k;
+            }
+        }
+    }
+}

@@ -128,6 +128,10 @@ std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab,
 // Error(invalid_sequence) when the tokens are not <bos> M0 <sep> vsplits <eos>.
 std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens);
 
+// For each level k = 0 .. pm.splits.size(), the length of pm's sequence in `scheme` cut after k
+// vsplits, <bos> and <eos> included (3 + 9 faces(M0) at level 0). Throws as serialize() does.
+std::vector<size_t> level_token_counts(const ProgressiveMesh& pm, Scheme scheme);
+
 // The statistics serialize() would report, without building the sequence (vertexregen; the compact
 // scheme's lengths depend on the meshes, so the second form replays them).
 SequenceStats sequence_stats(const ProgressiveMesh& pm, size_t max_tokens = 0);

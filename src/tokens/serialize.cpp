@@ -158,12 +158,15 @@ size_t base_extent(const std::vector<Token>& tokens, const Vocabulary& vocab, si
     return i;
 }
 
-}  // namespace
-
-std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens) {
+// Where the vsplit starting at tokens[i] ends; throws Error(invalid_sequence) when none does.
+size_t split_end_or_throw(const std::vector<Token>& tokens, size_t i, const Vocabulary& vocab) {
     auto bad = [](const std::string& what) { throw Error(ErrorKind::invalid_sequence, what); };
     const size_t n = tokens.size();
-    size_t i = base_extent(tokens, vocab, max_tokens), boundary = i;
+    if (vocab.scheme == Scheme::compact) {
+        const size_t end = compact::split_end(tokens, i, vocab);
+        if (end == 0) bad("token " + std::to_string(i) + ": expected a compact vsplit (s, lr, t)");
+        return end;
+    }
     auto point = [&] {
         for (int k = 0; k < 3; ++k, ++i)
             if (i >= n || !vocab.is_coord(tokens[i])) bad("token " + std::to_string(i) + ": expected a coordinate");
@@ -172,14 +175,18 @@ std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocab
         if (i < n && tokens[i] == vocab.nil) ++i;
         else point();
     };
+    point(), neighbour(), neighbour(), point();
+    return i;
+}
+
+}  // namespace
+
+std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocabulary& vocab, size_t max_tokens) {
+    auto bad = [](const std::string& what) { throw Error(ErrorKind::invalid_sequence, what); };
+    const size_t n = tokens.size();
+    size_t i = base_extent(tokens, vocab, max_tokens), boundary = i;
     while (i < n && tokens[i] != vocab.eos) {
-        if (vocab.scheme == Scheme::compact) {
-            const size_t end = compact::split_end(tokens, i, vocab);
-            if (end == 0) bad("token " + std::to_string(i) + ": expected a compact vsplit (s, lr, t)");
-            i = end;
-        } else {
-            point(), neighbour(), neighbour(), point();
-        }
+        i = split_end_or_throw(tokens, i, vocab);
         if (i + 1 > max_tokens) break;  // this vsplit and <eos> do not fit
         boundary = i;
     }
@@ -188,6 +195,20 @@ std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocab
     std::vector<Token> out(tokens.begin(), tokens.begin() + long(boundary));
     out.push_back(vocab.eos);
     return out;
+}
+
+std::vector<size_t> level_token_counts(const ProgressiveMesh& pm, Scheme scheme) {
+    const Vocabulary vocab = Vocabulary::for_scheme(scheme, pm.base.bins);
+    const std::vector<Token> tokens = serialize(pm, vocab);
+    std::vector<size_t> counts;
+    counts.reserve(pm.splits.size() + 1);
+    size_t i = base_extent(tokens, vocab, tokens.size());
+    counts.push_back(i + 1);  // + <eos>
+    while (tokens[i] != vocab.eos) {
+        i = split_end_or_throw(tokens, i, vocab);
+        counts.push_back(i + 1);
+    }
+    return counts;
 }
 
 }  // namespace pmtok
