@@ -287,53 +287,87 @@ json page_data(const std::string& page) {
 
 }  // namespace
 
-// The page's data block holds exactly `pm`: its M0 as numbered there and every split.
-void expect_holds(const json& data, const ProgressiveMesh& pm) {
+// The page's data block holds exactly `pm`'s chain as LodCursor replays it: M's positions and faces,
+// and per split the corners that, set back to its s from M downwards, give every level's faces; the
+// token counts are `scheme`'s.
+void expect_holds(const json& data, const ProgressiveMesh& pm, Scheme scheme) {
     EXPECT_EQ(data["format"], "pmtok.view");
+    EXPECT_EQ(data["version"], 2);
     EXPECT_EQ(data["bins"], pm.base.bins);
-    const auto positions = little_endian<uint16_t>(unbase64(data["base_positions"]));
-    const auto faces = little_endian<uint32_t>(unbase64(data["base_faces"]));
-    const auto splits = little_endian<uint16_t>(unbase64(data["split_positions"]));
-    const std::string sides = unbase64(data["split_sides"]);
-    ASSERT_EQ(positions.size(), 3 * pm.base.positions.size());
-    ASSERT_EQ(faces.size(), 3 * pm.base.faces.size());
-    ASSERT_EQ(sides.size(), pm.splits.size());
-    ASSERT_EQ(splits.size(), 12 * pm.splits.size());
-    for (size_t v = 0; v < pm.base.positions.size(); ++v)
-        for (size_t k = 0; k < 3; ++k) EXPECT_EQ(positions[3 * v + k], pm.base.positions[v][k]);
-    for (size_t f = 0; f < pm.base.faces.size(); ++f)
-        for (size_t k = 0; k < 3; ++k) EXPECT_EQ(faces[3 * f + k], pm.base.faces[f][k]);
-    for (size_t i = 0; i < pm.splits.size(); ++i) {
-        const VSplit& s = pm.splits[i];
-        ASSERT_EQ(uint8_t(sides[i]), uint8_t(s.has_l) | uint8_t(s.has_r) << 1) << i;
-        for (size_t k = 0; k < 3; ++k) {
-            ASSERT_EQ(splits[12 * i + k], s.s[k]) << i;
-            ASSERT_EQ(splits[12 * i + 3 + k], s.has_l ? s.l[k] : 0) << i;
-            ASSERT_EQ(splits[12 * i + 6 + k], s.has_r ? s.r[k] : 0) << i;
-            ASSERT_EQ(splits[12 * i + 9 + k], s.t[k]) << i;
-        }
+    EXPECT_EQ(data["base_vertices"], pm.base.positions.size());
+    EXPECT_EQ(data["base_faces"], pm.base.faces.size());
+    const size_t vertices = pm.base.positions.size() + pm.splits.size();
+    ASSERT_EQ(data["index_bytes"], vertices <= 65536 ? 2 : 4);
+    auto vertex_numbers = [&](const char* field) {
+        const std::string b = unbase64(data[field]);
+        if (data["index_bytes"] == 4) return little_endian<uint32_t>(b);
+        const auto narrow = little_endian<uint16_t>(b);
+        return std::vector<uint32_t>(narrow.begin(), narrow.end());
+    };
+    const auto positions = little_endian<uint16_t>(unbase64(data["positions"]));
+    std::vector<uint32_t> faces = vertex_numbers("faces");
+    const std::vector<uint32_t> split_s = vertex_numbers("split_s");
+    const std::string split_faces = unbase64(data["split_faces"]), split_tokens = unbase64(data["split_tokens"]);
+    const auto moved_ends = little_endian<uint32_t>(unbase64(data["moved_ends"]));
+    const auto moved = little_endian<uint32_t>(unbase64(data["moved"]));
+    const size_t n = pm.splits.size();
+    ASSERT_EQ(split_s.size(), n);
+    ASSERT_EQ(split_faces.size(), n);
+    ASSERT_EQ(split_tokens.size(), n);
+    ASSERT_EQ(moved_ends.size(), n);
+    ASSERT_EQ(moved.size(), n ? moved_ends.back() : 0);
+    // Every level, from M down, against LodCursor's.
+    LodCursor cursor(pm);
+    cursor.seek(n);
+    ASSERT_EQ(positions.size(), 3 * vertices);
+    for (size_t v = 0; v < vertices; ++v)
+        for (size_t k = 0; k < 3; ++k) ASSERT_EQ(positions[3 * v + k], cursor.positions()[v][k]) << v;
+    const std::vector<size_t> level_faces = level_face_counts(pm), level_tokens = level_token_counts(pm, scheme);
+    EXPECT_EQ(data["base_tokens"], level_tokens[0]);
+    for (size_t level = n;; --level) {
+        ASSERT_EQ(cursor.faces().size(), level_faces[level]);
+        for (size_t f = 0; f < level_faces[level]; ++f)
+            for (size_t k = 0; k < 3; ++k) ASSERT_EQ(faces[3 * f + k], cursor.faces()[f][k]) << level << " " << f;
+        if (level == 0) break;
+        const size_t i = level - 1;
+        EXPECT_EQ(size_t(uint8_t(split_faces[i])), level_faces[level] - level_faces[i]) << i;
+        EXPECT_EQ(size_t(uint8_t(split_tokens[i])), level_tokens[level] - level_tokens[i]) << i;
+        for (uint32_t k = i ? moved_ends[i - 1] : 0; k < moved_ends[i]; ++k) faces[moved[k]] = split_s[i];
+        cursor.coarsen();
     }
 }
 
-TEST(ViewPage, DataBlockHoldsM0AndTheSplitsForMeshOrTokens) {
+TEST(ViewPage, DataBlockHoldsEveryLevelForMeshOrTokens) {
     if (!viewer_available()) GTEST_SKIP() << "built without three.js";
     TempDir dir;
     ASSERT_EQ(pmtok_run(dir, "view " + quote(kBunny) + " -o mesh.html").code, 0);
     ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " -o bunny.json").code, 0);
     ASSERT_EQ(pmtok_run(dir, "view bunny.json -o tokens.html").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " --scheme compact -o compact.json").code, 0);
+    ASSERT_EQ(pmtok_run(dir, "view compact.json -o compact.html").code, 0);
     const std::string page = slurp(dir.file("mesh.html"));
     EXPECT_NE(page.find("<title>pmtok view: bunny.obj</title>"), std::string::npos);
     EXPECT_NE(page.find("Copyright"), std::string::npos);  // three.js's license travels with it
     const EncodeResult r = encode_file(kBunny, EncodeOptions{});
     {
         SCOPED_TRACE("from the mesh");
-        expect_holds(page_data(page), r.progressive);
+        expect_holds(page_data(page), r.progressive, Scheme::vertexregen);
     }
     // From tokens: what the library decodes (M0 in the sequence's order), the same splits.
     const ProgressiveMesh decoded = decode(r.tokens, Vocabulary{});
     EXPECT_EQ(decoded.splits, r.progressive.splits);
-    SCOPED_TRACE("from the tokens");
-    expect_holds(page_data(slurp(dir.file("tokens.html"))), decoded);
+    {
+        SCOPED_TRACE("from the tokens");
+        expect_holds(page_data(slurp(dir.file("tokens.html"))), decoded, Scheme::vertexregen);
+    }
+    // A compact file's page counts the compact sequence's tokens: M shows the file's length.
+    const std::vector<Token> compact = serialize(r.progressive, Vocabulary::compact(128));
+    SCOPED_TRACE("from compact tokens");
+    const json data = page_data(slurp(dir.file("compact.html")));
+    expect_holds(data, decode(compact, Vocabulary::compact(128)), Scheme::compact);
+    size_t tokens = data["base_tokens"];
+    for (char c : unbase64(data["split_tokens"])) tokens += uint8_t(c);
+    EXPECT_EQ(tokens, compact.size());
 }
 
 TEST(ViewPage, BadInputsExitWithTheirCodes) {

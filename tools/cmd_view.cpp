@@ -18,13 +18,18 @@ struct ViewOptions {
     std::string engine = "fast";
 };
 
-// The progressive mesh of a mesh file (encoded) or of a token file (decoded), by the extension.
-ProgressiveMesh progressive_of(const ViewOptions& o) {
-    if (is_mesh_path(o.input)) return encode_single_mesh(o.input, encode_options(o.bins, o.engine, 0)).progressive;
+struct Viewed {
+    ProgressiveMesh pm;
+    Scheme scheme = Scheme::vertexregen;  // whose token counts the page shows
+};
+
+// The progressive mesh of a mesh file (encoded) or of a token file (decoded, in its scheme), by the extension.
+Viewed progressive_of(const ViewOptions& o) {
+    if (is_mesh_path(o.input)) return {encode_single_mesh(o.input, encode_options(o.bins, o.engine, 0)).progressive};
     try {
         const TokenFile file = read_token_file(o.input, o.bins);
         try {
-            return decode(file.tokens, file.vocab);
+            return {decode(file.tokens, file.vocab), file.vocab.scheme};
         } catch (const Error& e) {
             throw Failure(kExitInput, with_path(o.input, std::string("invalid token sequence: ") + e.what()));
         }
@@ -38,9 +43,9 @@ int run_view(const ViewOptions& o) {
         throw Failure(kExitUnavailable,
                       "view: this pmtok was built without three.js (run scripts/install-deps.sh, "
                       "then cmake and build again)");
-    const ProgressiveMesh pm = progressive_of(o);
+    const Viewed v = progressive_of(o);
     try {
-        write_view_page(o.output, pm, std::filesystem::path(o.input).filename().string());
+        write_view_page(o.output, v.pm, std::filesystem::path(o.input).filename().string(), v.scheme);
     } catch (const Error& e) {
         throw Failure(kExitInput, with_path(o.output, e.what()));
     }
