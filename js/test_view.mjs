@@ -1,10 +1,12 @@
 // The view page in headless Chromium (ctest view_page_chromium): it loads without console errors or
 // network requests, the face count shown at levels 0, mid and n equals pmtok lod's, the tokens and
 // vertices shown are the sequence's, the slider changes the picture, and M0 and M look different;
-// a cut token file's page has the file's vsplits and tokens. Usage: node test_view.mjs PMTOK MESH WORKDIR.
+// the faces drawn (vertex numbers and grid positions) equal pmtok lod --grid's at 41 levels of MESH
+// and at every level of a small open mesh, reached in a shuffled order; a cut token file's page has
+// the file's vsplits and tokens. Usage: node test_view.mjs PMTOK MESH WORKDIR.
 // Exits 77 (ctest's skip) when Chromium or playwright-core is absent.
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, readdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { join, resolve } from 'node:path';
 
@@ -31,6 +33,37 @@ const cut_path = resolve(workdir, 'cut.json'), cut_page = resolve(workdir, 'cut.
 execFileSync(pmtok, ['encode', mesh, '--max-tokens', '5000', '-o', cut_path]);
 execFileSync(pmtok, ['view', cut_path, '-o', cut_page]);
 const cut = JSON.parse(readFileSync(cut_path, 'utf8'));
+// pmtok lod's levels in grid coordinates: { vertices: [x y z ...], faces: [a b c ...] } (0-based),
+// keyed by level (the vertex count minus M0's). levels = 1000 writes every level of a small mesh.
+function lodLevels(meshPath, dir, levels) {
+  execFileSync(pmtok, ['lod', meshPath, '-o', dir, '--levels', String(levels), '--grid']);
+  const out = readdirSync(dir).sort().map((name) => {
+    const vertices = [], faces = [];
+    for (const line of readFileSync(join(dir, name), 'utf8').split('\n')) {
+      const w = line.trim().split(/\s+/);
+      if (w[0] === 'v') vertices.push(...w.slice(1).map(Number));
+      if (w[0] === 'f') faces.push(...w.slice(1).map((x) => Number(x) - 1));
+    }
+    return { vertices, faces };
+  });
+  return new Map(out.map((m) => [m.vertices.length / 3 - out[0].vertices.length / 3, m]));
+}
+// A small open mesh (a bumpy 7 x 7 grid of quads, so splits at the border too) for every level.
+const small_path = resolve(workdir, 'small.obj'), small_page = resolve(workdir, 'small.html');
+{
+  const k = 8, lines = [];
+  for (let i = 0; i < k; ++i)
+    for (let j = 0; j < k; ++j) lines.push(`v ${i / (k - 1)} ${j / (k - 1)} ${0.15 * Math.sin(3 * i) * Math.cos(2 * j)}`);
+  for (let i = 0; i + 1 < k; ++i)
+    for (let j = 0; j + 1 < k; ++j) {
+      const a = i * k + j + 1, b = a + k;
+      lines.push(`f ${a} ${b} ${b + 1}`, `f ${a} ${b + 1} ${a + 1}`);
+    }
+  writeFileSync(small_path, lines.join('\n') + '\n');
+}
+execFileSync(pmtok, ['view', small_path, '-o', small_page]);
+const mesh_levels = lodLevels(mesh, join(workdir, 'grid_lods'), 41);
+const small_levels = lodLevels(small_path, join(workdir, 'small_lods'), 1000);
 const full = JSON.parse(execFileSync(pmtok, ['encode', mesh, '-o', '-']).toString());
 
 const browser = await playwright.chromium.launch({
@@ -68,6 +101,40 @@ try {
   check(m0.tokens === 3 + 9 * expected[0], `M0: page shows ${m0.tokens} tokens`);
   check(m.tokens === full.tokens.length, `M: page shows ${m.tokens} tokens, the sequence has ${full.tokens.length}`);
   check(m.vertices === m0.vertices + n, `M: ${m.vertices} vertices, M0 ${m0.vertices} + ${n} vsplits`);
+
+  // The faces drawn at each level pmtok lod wrote, reached by the slider in a shuffled order (so
+  // both ways, by long and short jumps): the same vertex numbers, in the same order, at the same positions.
+  async function expectLevels(levels, what) {
+    const order = [...levels.keys()];
+    for (let i = order.length - 1, r = 12345; i > 0; --i) {
+      r = (r * 48271) % 2147483647;  // Park and Miller's generator: a fixed order
+      const j = r % (i + 1);
+      [order[i], order[j]] = [order[j], order[i]];
+    }
+    let compared = 0;
+    for (const level of order) {
+      const got = await page.evaluate((v) => {
+        const el = document.getElementById('level');
+        el.value = String(v);
+        el.dispatchEvent(new Event('input'));
+        return { level: window.pmtok.level(), faces: window.pmtok.faces(), positions: window.pmtok.positions() };
+      }, level);
+      const want = levels.get(level);
+      const same = (a, b) => a.length === b.length && a.every((x, i) => x === b[i]);
+      check(got.level === level, `${what}: the slider at ${level} shows level ${got.level}`);
+      check(same(got.faces, want.faces), `${what}, level ${level}: the page's ${got.faces.length / 3} faces differ from pmtok lod's ${want.faces.length / 3}`);
+      check(same(got.positions, want.vertices), `${what}, level ${level}: the page's vertex positions differ from pmtok lod's`);
+      ++compared;
+    }
+    return compared;
+  }
+  check(await expectLevels(mesh_levels, 'mesh') === 41, 'mesh: pmtok lod did not write 41 levels');
+
+  await page.goto('file://' + small_page);
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
+  const small_n = await page.evaluate(() => window.pmtok.levels);
+  check(small_n >= 20 && small_levels.size === small_n + 1, `small mesh: ${small_n} vsplits, pmtok lod wrote ${small_levels.size} levels`);
+  await expectLevels(small_levels, 'small mesh');
 
   await page.goto('file://' + cut_page);
   await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
