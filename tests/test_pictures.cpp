@@ -368,6 +368,11 @@ TEST(ViewPage, DataBlockHoldsEveryLevelForMeshOrTokens) {
     size_t tokens = data["base_tokens"];
     for (char c : unbase64(data["split_tokens"])) tokens += uint8_t(c);
     EXPECT_EQ(tokens, compact.size());
+    // A mesh file's page with --scheme compact: the same counts as the compact file's.
+    ASSERT_EQ(pmtok_run(dir, "view " + quote(kBunny) + " --scheme compact -o mesh-compact.html").code, 0);
+    const json from_mesh = page_data(slurp(dir.file("mesh-compact.html")));
+    EXPECT_EQ(from_mesh["base_tokens"], data["base_tokens"]);
+    EXPECT_EQ(from_mesh["split_tokens"], data["split_tokens"]);
 }
 
 TEST(ViewPage, BadInputsExitWithTheirCodes) {
@@ -379,6 +384,12 @@ TEST(ViewPage, BadInputsExitWithTheirCodes) {
     pmtok::testing::spit(dir.file("bowtie.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n");
     EXPECT_EQ(pmtok_run(dir, "view bowtie.obj -o a.html").code, 3);
     EXPECT_EQ(pmtok_run(dir, "view " + quote(kBunny)).code, 1);  // -o is required
+    // A token file carries its scheme; another --scheme for it is a usage error.
+    ASSERT_EQ(pmtok_run(dir, "encode " + quote(kBunny) + " --max-tokens 400 -o cut.json").code, 0);
+    const auto mismatch = pmtok_run(dir, "view cut.json --scheme compact -o a.html");
+    EXPECT_EQ(mismatch.code, 1);
+    EXPECT_NE(mismatch.err.find("holds vertexregen tokens"), std::string::npos) << mismatch.err;
+    EXPECT_EQ(pmtok_run(dir, "view cut.json --scheme vertexregen -o b.html").code, 0);
     EXPECT_FALSE(fs::exists(dir.file("a.html")));
 }
 

@@ -16,6 +16,8 @@ struct ViewOptions {
     std::string output;
     uint32_t bins = 128;
     std::string engine = "fast";
+    std::string scheme = "vertexregen";
+    CLI::Option* scheme_opt = nullptr;
 };
 
 struct Viewed {
@@ -25,9 +27,14 @@ struct Viewed {
 
 // The progressive mesh of a mesh file (encoded) or of a token file (decoded, in its scheme), by the extension.
 Viewed progressive_of(const ViewOptions& o) {
-    if (is_mesh_path(o.input)) return {encode_single_mesh(o.input, encode_options(o.bins, o.engine, 0)).progressive};
+    if (is_mesh_path(o.input))
+        return {encode_single_mesh(o.input, encode_options(o.bins, o.engine, 0)).progressive,
+                scheme_from_string(o.scheme)};
     try {
         const TokenFile file = read_token_file(o.input, o.bins);
+        if (o.scheme_opt->count() > 0 && scheme_from_string(o.scheme) != file.vocab.scheme)
+            throw Failure(kExitUsage, "view: " + o.input + " holds " + to_string(file.vocab.scheme) +
+                                          " tokens; --scheme " + o.scheme + " is for mesh files");
         try {
             return {decode(file.tokens, file.vocab), file.vocab.scheme};
         } catch (const Error& e) {
@@ -62,6 +69,8 @@ Command add_view(CLI::App& parent) {
     app->add_option("-o,--output", o->output, "The .html file to write")->required();
     add_bins_option(*app, o->bins);
     add_engine_option(*app, o->engine);
+    o->scheme_opt = add_scheme_option(*app, o->scheme);
+    o->scheme_opt->description("Whose token counts the page shows for a mesh file (a token file's own scheme otherwise)");
     return {app, [o] { return run_view(*o); }};
 }
 
