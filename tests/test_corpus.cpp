@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
@@ -29,6 +30,26 @@ std::vector<std::string> corpus_files() {
     return files;
 }
 
+// The mesh of a corpus file, or nothing when it does not read (with its error's kind in `why`).
+std::optional<Mesh> read_corpus_mesh(const std::string& path, std::string* why = nullptr) {
+    try {
+        return read_mesh(path);
+    } catch (const Error& e) {
+        if (why) *why = to_string(e.kind());
+        return std::nullopt;
+    }
+}
+
+PrepareOptions repair_by(RepairMethod method) {
+    PrepareOptions options;
+    options.repair = true;
+    options.repair_method = method;
+    return options;
+}
+
+// The dev meshes the default (fast) engine accepts, of those that read.
+constexpr size_t kDevMeshesAccepted = 224;
+
 struct EngineTotals {
     size_t accepted = 0, exact = 0, faces = 0, base_faces = 0, vsplits = 0, boundary = 0, tokens = 0;
     size_t spheres = 0, spheres_above_tetrahedron = 0;  // closed genus-0 components of M0
@@ -45,19 +66,18 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
     std::map<Engine, EngineTotals> totals;
     size_t unreadable = 0;
     for (const std::string& path : files) {
-        Mesh mesh;
-        try {
-            mesh = read_mesh(path);
-        } catch (const Error& e) {
+        std::string why;
+        const std::optional<Mesh> mesh = read_corpus_mesh(path, &why);
+        if (!mesh) {
             ++unreadable;
-            ++reasons[std::string("unreadable (") + to_string(e.kind()) + ")"];
+            ++reasons["unreadable (" + why + ")"];
             continue;
         }
         for (Engine engine : {Engine::fast, Engine::cgal, Engine::reference}) {
             EncodeOptions options;
             options.engine = engine;
             const auto start = std::chrono::steady_clock::now();
-            const EncodeResult r = encode_mesh(mesh, options);
+            const EncodeResult r = encode_mesh(*mesh, options);
             if (!r.accepted()) {
                 ASSERT_NE(r.prepared.rejection, Rejection::none);
                 if (engine == Engine::fast) ++reasons[to_string(r.prepared.rejection)];
@@ -101,21 +121,14 @@ TEST(Corpus, RepairKeepsMoreMeshesAndTheyRoundTrip) {
     size_t plain = 0, repaired = 0, read = 0;
     std::vector<double> removed_share;
     for (const std::string& path : files) {
-        Mesh mesh;
-        try {
-            mesh = read_mesh(path);
-        } catch (const Error&) {
-            continue;
-        }
+        const std::optional<Mesh> mesh = read_corpus_mesh(path);
+        if (!mesh) continue;
         ++read;
-        if (prepare(mesh).accepted()) {
+        if (prepare(*mesh).accepted()) {
             ++plain;
             continue;
         }
-        PrepareOptions options;
-        options.repair = true;
-        options.repair_method = RepairMethod::remove;
-        const Prepared p = prepare(mesh, options);
+        const Prepared p = prepare(*mesh, repair_by(RepairMethod::remove));
         if (!p.accepted()) continue;
         ++repaired;
         removed_share.push_back(double(p.report.faces_removed_by_repair) /
@@ -144,23 +157,15 @@ TEST(Corpus, CutRepairKeepsMeshesWholeAndTheyRoundTrip) {
     size_t m0_remove = 0, m0_cut = 0, tokens_remove = 0, tokens_cut = 0, faces_remove = 0, faces_cut = 0;
     std::map<std::string, size_t> still_rejected;
     for (const std::string& path : files) {
-        Mesh mesh;
-        try {
-            mesh = read_mesh(path);
-        } catch (const Error&) {
-            continue;
-        }
+        const std::optional<Mesh> mesh = read_corpus_mesh(path);
+        if (!mesh) continue;
         ++read;
-        if (prepare(mesh).accepted()) {
+        if (prepare(*mesh).accepted()) {
             ++plain;
             continue;
         }
-        PrepareOptions options;
-        options.repair = true;
-        options.repair_method = RepairMethod::remove;
-        const Prepared removed = prepare(mesh, options);
-        options.repair_method = RepairMethod::cut;
-        const Prepared cut = prepare(mesh, options);
+        const Prepared removed = prepare(*mesh, repair_by(RepairMethod::remove));
+        const Prepared cut = prepare(*mesh, repair_by(RepairMethod::cut));
         if (!cut.accepted()) {
             EXPECT_FALSE(cut.detail.empty()) << path;
             ++still_rejected[to_string(cut.rejection)];
@@ -222,13 +227,9 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
     size_t meshes = 0;
     const fs::path dev = fs::path(PMTOK_CORPUS_DIR) / "dev";
     for (const std::string& path : files) {
-        Mesh mesh;
-        try {
-            mesh = read_mesh(path);
-        } catch (const Error&) {
-            continue;
-        }
-        const EncodeResult r = encode_mesh(mesh);
+        const std::optional<Mesh> mesh = read_corpus_mesh(path);
+        if (!mesh) continue;
+        const EncodeResult r = encode_mesh(*mesh);
         if (!r.accepted()) continue;
         ++meshes;
         for (int i = 0; i < 8; ++i) mix(uint8_t(uint64_t(r.tokens.size()) >> (8 * i)));
@@ -252,7 +253,7 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
                   << ", M0 share " << double(t.base_tokens) / t.tokens
                   << ", tokens per vsplit (with <bos> <sep> <eos>) " << double(t.tokens - t.base_tokens) / t.vsplits
                   << "\n";
-    EXPECT_EQ(meshes, 224u);
+    EXPECT_EQ(meshes, kDevMeshesAccepted);
     EXPECT_EQ(hash, 0xe6f3458f2ef6cec3ull) << "the vertexregen sequences of the dev corpus changed";
     EXPECT_LE(double(by_source["all"].tokens) / (9.0 * by_source["all"].faces), 0.35);
 }
