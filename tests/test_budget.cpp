@@ -4,35 +4,23 @@
 
 #include <random>
 
+#include "mask_checks.hpp"
 #include "pmtok/decoder.hpp"
 #include "pmtok/prepare.hpp"
 
 using namespace pmtok;
+using pmtok::testing::bit;
+using pmtok::testing::expect_mask_exact;
 
 namespace {
 
 constexpr Token bos = 1, eos = 2, sep = 3;
 constexpr Token c(int q) { return Token(q + 5); }
 
-bool bit(const std::vector<uint64_t>& mask, Token t) { return (mask[t >> 6] >> (t & 63)) & 1; }
-
 DecoderOptions budget(size_t n) {
     DecoderOptions o;
     o.max_tokens = n;
     return o;
-}
-
-// Every id the mask holds is accepted, and no other; a fresh decoder fed the same prefix agrees.
-void expect_mask_exact(const Decoder& d, const std::vector<Token>& prefix, size_t max_tokens, bool with_feed) {
-    const std::vector<uint64_t> mask = d.allowed();
-    const Vocabulary& vocab = d.vocabulary();
-    for (size_t t = 0; t < vocab.size(); ++t) {
-        ASSERT_EQ(d.accepts(Token(t)), bit(mask, Token(t))) << "token " << t << " after " << prefix.size();
-        if (!with_feed) continue;
-        Decoder probe(vocab, budget(max_tokens));
-        for (Token p : prefix) ASSERT_TRUE(probe.feed(p).ok());
-        ASSERT_EQ(probe.feed(Token(t)).ok(), bit(mask, Token(t))) << "feed of " << t << " after " << prefix.size();
-    }
 }
 
 }  // namespace
@@ -94,7 +82,8 @@ TEST(Budget, RandomWalksAlwaysEndWithinTheBudget) {
                         if (bit(mask, t)) choices.push_back(t);
                     ASSERT_FALSE(choices.empty())
                         << "stalled after " << prefix.size() << " tokens, bins " << bins << ", budget " << max_tokens;
-                    if (prefix.size() % 13 == 0) expect_mask_exact(d, prefix, max_tokens, prefix.size() % 39 == 0);
+                    if (prefix.size() % 13 == 0)
+                        expect_mask_exact(d, prefix, prefix.size() % 39 == 0, budget(max_tokens));
                     // Rarely choose to stop, so that walks use their budget.
                     Token t = choices[rng() % choices.size()];
                     if ((t == eos || t == sep) && choices.size() > 1 && rng() % 8) continue;

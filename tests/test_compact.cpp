@@ -16,7 +16,9 @@
 
 using namespace pmtok;
 using pmtok::testing::bit;
+using pmtok::testing::encode_generated;
 using pmtok::testing::expect_mask_exact;
+using pmtok::testing::expect_mask_exact_along;
 using pmtok::testing::fed;
 
 namespace {
@@ -37,12 +39,6 @@ constexpr Token delta(int dx, int dy, int dz) { return Token(646 + ((dx + 4) * 9
 constexpr Token block(int cx, int cy, int cz) {
     const int cell = (cx + 1) * 9 + (cy + 1) * 3 + cz + 1;
     return Token(1375 + (cell > 13 ? cell - 1 : cell));
-}
-
-ProgressiveMesh encode_generated(const Mesh& m, uint32_t bins = 128) {
-    const Prepared p = prepare(m, {bins});
-    EXPECT_TRUE(p.accepted()) << p.detail;
-    return simplify(p.mesh);
 }
 
 size_t sep_index(const std::vector<Token>& tokens) {
@@ -181,15 +177,7 @@ TEST(CompactRoundtrip, SmallGridsEscapeAndStillRoundTrip) {
 
 TEST(CompactMask, ExactOnPrefixesOfRealSequences) {
     for (const Mesh& m : {gen::icosphere(1), gen::grid(4), gen::open_fan(5)}) {
-        const std::vector<Token> tokens = serialize(encode_generated(m), kVocab);
-        Decoder d(kVocab);
-        std::vector<Token> prefix;
-        for (size_t i = 0; i <= tokens.size(); ++i) {
-            expect_mask_exact(d, prefix, i % 5 == 0);
-            if (i == tokens.size()) break;
-            ASSERT_TRUE(d.feed(tokens[i]).ok());
-            prefix.push_back(tokens[i]);
-        }
+        expect_mask_exact_along(serialize(encode_generated(m), kVocab), kVocab, 5);
     }
 }
 

@@ -13,7 +13,9 @@
 
 using namespace pmtok;
 using pmtok::testing::bit;
+using pmtok::testing::encode_generated;
 using pmtok::testing::expect_mask_exact;
+using pmtok::testing::expect_mask_exact_along;
 using pmtok::testing::fed;
 
 namespace {
@@ -21,12 +23,6 @@ namespace {
 const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10}, T{3, 3, 3};
 constexpr Token bos = 1, eos = 2, sep = 3, nil = 4;
 constexpr Token c(int q) { return Token(q + 5); }
-
-ProgressiveMesh encode_generated(const Mesh& m, uint32_t bins = 128) {
-    const Prepared p = prepare(m, {bins});
-    EXPECT_TRUE(p.accepted()) << p.detail;
-    return simplify(p.mesh);
-}
 
 }  // namespace
 
@@ -224,15 +220,7 @@ TEST(Decode, FaceBudget) {
 
 TEST(Mask, ExactOnPrefixesOfRealSequences) {
     for (const Mesh& m : {gen::icosphere(1), gen::grid(4), gen::open_fan(5)}) {
-        const std::vector<Token> tokens = serialize(encode_generated(m), Vocabulary{});
-        Decoder d;
-        std::vector<Token> prefix;
-        for (size_t i = 0; i <= tokens.size(); ++i) {
-            expect_mask_exact(d, prefix, i % 7 == 0);
-            if (i == tokens.size()) break;
-            ASSERT_TRUE(d.feed(tokens[i]).ok());
-            prefix.push_back(tokens[i]);
-        }
+        expect_mask_exact_along(serialize(encode_generated(m), Vocabulary{}), Vocabulary{}, 7);
     }
 }
 
