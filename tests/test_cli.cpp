@@ -576,7 +576,10 @@ TEST(Cli, CompactSchemeOnEveryCommandThatEncodes) {
     EXPECT_EQ(grid_face_set(read_mesh(dir.file("n.obj")), 128), grid_face_set(read_mesh(dir.file("v.obj")), 128));
 
     const CliRun round = pmtok_run(dir, "roundtrip " + quote(kBunny) + " --scheme compact --json");
-    EXPECT_EQ(round.code, 0) << round.err;
+    ASSERT_EQ(round.code, 0) << round.err;
+    const json checked = parse_json(round.out);
+    EXPECT_EQ(checked["exact"], 1);                 // not rejected: that exits 0 too
+    EXPECT_EQ(checked["tokens"], c.tokens.size());  // the compact sequence's tokens were checked
     const CliRun stats = pmtok_run(dir, "stats " + quote(kBunny) + " --scheme compact --json");
     ASSERT_EQ(stats.code, 0) << stats.err;
     const auto j = nlohmann::json::parse(stats.out);

@@ -144,12 +144,17 @@ TEST(CompactGolden, ABlockThenAnOffsetWithinIt) {
 }
 
 TEST(CompactRoundtrip, EveryLevelMatchesTheReplay) {
-    // Meshes past 256 vertices write s in two digits; open ones have border splits.
-    for (const Mesh& m : {gen::icosphere(3), gen::torus(24, 16), gen::grid(12), gen::open_fan(40), gen::moebius(12)}) {
+    // A number past 255 (s of a large mesh, (l, r) in a large ring) takes two digits, a high digit
+    // token first: some mesh here needs them. Open meshes have border splits.
+    size_t with_two_digits = 0;
+    for (const Mesh& m : {gen::icosphere(3), gen::torus(24, 16), gen::grid(12), gen::open_fan(40)}) {
         const Prepared p = prepare(m, {128});
-        if (!p.accepted()) continue;
+        ASSERT_TRUE(p.accepted()) << p.detail;
         const ProgressiveMesh pm = simplify(p.mesh);
         const std::vector<Token> tokens = serialize(pm, kVocab);
+        const bool two_digits = std::any_of(tokens.begin() + long(sep_index(tokens)), tokens.end(),
+                                            [](Token t) { return t >= high(0) && t < high(256); });
+        with_two_digits += two_digits;
         const ProgressiveMesh back = decode(tokens, kVocab);
         ASSERT_EQ(back.splits.size(), pm.splits.size());
         for (size_t i = 0; i < pm.splits.size(); ++i) ASSERT_EQ(back.splits[i], pm.splits[i]) << i;
@@ -158,19 +163,25 @@ TEST(CompactRoundtrip, EveryLevelMatchesTheReplay) {
         EXPECT_TRUE(same_mesh(reconstruct(back), p.mesh));
         EXPECT_LT(tokens.size(), serialize(pm, Vocabulary::reference(128)).size() / 2);
     }
+    EXPECT_GT(with_two_digits, 0u);
 }
 
-TEST(CompactRoundtrip, SmallGridsEscapeAndStillRoundTrip) {
+// t is escaped only out of the blocks' reach (13 cells from the anchor on some axis): never on a grid
+// of 14 bins or fewer, and on a fine grid long edges do.
+TEST(CompactRoundtrip, CoarseAndFineGridsRoundTripEscapingOnlyOutOfReach) {
     for (uint32_t bins : {8u, 16u, 1024u}) {
         const Prepared p = prepare(gen::torus(10, 6), {bins});
-        if (!p.accepted()) continue;
+        ASSERT_TRUE(p.accepted()) << bins << ": " << p.detail;
         const ProgressiveMesh pm = simplify(p.mesh);
         const Vocabulary v = Vocabulary::compact(bins);
         SequenceStats st;
         const std::vector<Token> tokens = serialize(pm, v, 0, &st);
         EXPECT_TRUE(same_mesh(reconstruct(decode(tokens, v)), p.mesh)) << bins;
+        if (bins <= 14) {
+            EXPECT_EQ(st.escapes, 0u) << bins;
+        }
         if (bins == 1024) {
-            EXPECT_GT(st.escapes, 0u);  // long edges on a fine grid
+            EXPECT_GT(st.escapes, 0u);
         }
     }
 }
@@ -188,11 +199,17 @@ TEST(CompactMask, ExactOnPrefixesOfRealSequences) {
 TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
     std::mt19937 rng(4242);
     const Mesh meshes[] = {gen::icosphere(1), gen::grid(5), gen::torus(8, 5), gen::open_fan(6)};
+    size_t decoded = 0;
     for (uint32_t bins : {128u, 8u, 4u, 512u}) {
         const Vocabulary v = Vocabulary::compact(bins);
+        size_t walks = 0;
         for (const Mesh& m : meshes) {
             const Prepared p = prepare(m, {bins});
-            if (!p.accepted()) continue;
+            if (!p.accepted()) {  // quantizing to a tiny grid may merge vertices
+                ASSERT_LE(bins, 8u) << to_string(p.rejection) << ": " << p.detail;
+                continue;
+            }
+            ++walks;
             const std::vector<Token> tokens = serialize(simplify(p.mesh), v);
             std::vector<Token> prefix(tokens.begin(), tokens.begin() + long(sep_index(tokens)) + 1);
             Decoder d = fed(prefix, v);
@@ -218,9 +235,12 @@ TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
                 prefix.push_back(eos);
                 const ProgressiveMesh walked = decode(prefix, v);
                 EXPECT_EQ(serialize(walked, v), prefix);
+                ++decoded;
             }
         }
+        EXPECT_GT(walks, 0u) << bins << " bins";
     }
+    EXPECT_GT(decoded, 0u);
 }
 
 TEST(CompactMask, TokenBudgetLeavesRoomToFinish) {
@@ -267,9 +287,11 @@ TEST(CompactDecode, FaceBudgetStopsAtTheLastLevelWithin) {
     const ProgressiveMesh pm = encode_generated(gen::grid(6));
     const std::vector<Token> tokens = serialize(pm, kVocab);
     const std::vector<size_t> counts = level_face_counts(pm);
-    for (size_t max_faces : {size_t(1), counts[0], counts[0] + 3, counts.back()}) {
-        const size_t level = finest_level_within(counts, max_faces);
-        EXPECT_TRUE(same_mesh(decode_max_faces(tokens, kVocab, max_faces), reconstruct(pm, level))) << max_faces;
+    // Every budget from below M0 to above M: the finest level (stepped by a cursor) within it.
+    LodCursor cursor(pm);
+    for (size_t max_faces = 0; max_faces <= counts.back() + 1; ++max_faces) {
+        while (cursor.level() < cursor.levels() && counts[cursor.level() + 1] <= max_faces) cursor.refine();
+        ASSERT_TRUE(same_mesh(decode_max_faces(tokens, kVocab, max_faces), cursor.mesh())) << max_faces;
     }
 }
 

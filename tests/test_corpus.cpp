@@ -113,6 +113,8 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
                   << t.disks << " disks above one triangle\n";
         EXPECT_EQ(t.exact, t.accepted);
     }
+    EXPECT_EQ(totals[Engine::fast].accepted, kDevMeshesAccepted);
+    EXPECT_EQ(totals[Engine::cgal].accepted, kDevMeshesAccepted);  // the same preparation
 }
 
 TEST(Corpus, RepairKeepsMoreMeshesAndTheyRoundTrip) {
@@ -207,6 +209,7 @@ TEST(Corpus, CutRepairKeepsMeshesWholeAndTheyRoundTrip) {
         std::cout << "  meshes both methods repair (" << both << "): M0 faces " << m0_remove << " -> " << m0_cut
                   << ", tokens per face " << double(tokens_remove) / double(faces_remove) << " -> "
                   << double(tokens_cut) / double(faces_cut) << "\n";
+    EXPECT_GT(by_cut, 0u);
     EXPECT_GE(by_cut, by_remove);
     EXPECT_GE(cut_lossless * 10, by_cut * 9);  // >= 90% of repaired meshes lose no face
 }
