@@ -32,9 +32,14 @@ def test_compact_encodes_shorter_and_round_trips_exactly():
 
 
 def test_a_compact_sequence_is_refused_by_the_vertexregen_decoder_and_vice_versa():
-    r = pmtok.encode(*torus(8, 5), scheme="compact")
+    mesh = torus(8, 5)
     with pytest.raises(pmtok.InvalidSequenceError, match="token 0 .*expected_bos"):
-        pmtok.decode(r.tokens)
+        pmtok.decode(pmtok.encode(*mesh, scheme="compact").tokens)
+    with pytest.raises(pmtok.InvalidSequenceError, match="token 0 .*expected_bos"):
+        pmtok.decode(pmtok.encode(*mesh).tokens, scheme="compact")
+
+
+def test_an_unknown_scheme_is_refused_by_name():
     with pytest.raises(pmtok.InvalidArgumentError, match="unknown token scheme"):
         pmtok.Decoder(scheme="sparse")
 
@@ -85,7 +90,10 @@ def test_torch_pieces_take_the_scheme(tmp_path):
     assert s["status"]["ok"] == 1
     ds = pt.ShardDataset(str(tmp_path / "ds"), max_len=300)
     assert ds.scheme == "compact" and len(ds[0]) <= 300
-    pmtok.decode(ds[0], scheme="compact")  # the crop is a valid compact sequence
+    # The crop is the compact sequence truncated at a vsplit boundary, and decodes.
+    whole = pmtok.encode_file(str(DATA / "bunny.obj"), scheme="compact").tokens
+    assert np.array_equal(ds[0], pmtok.truncate_tokens(whole, 300, scheme="compact"))
+    pmtok.decode(ds[0], scheme="compact")
     processor = pt.GuidedLogitsProcessor(batch_size=1, scheme="compact")
     scores = processor(torch.tensor([[5]]), torch.zeros(1, processor.vocab_size))
     allowed = torch.isfinite(scores[0]).nonzero().flatten().tolist()
