@@ -10,6 +10,7 @@
 #include "pmtok/progressive.hpp"
 #include "pmtok/tokens.hpp"
 #include "pmtok/viewer.hpp"
+#include "util/byte_order.hpp"
 #include "viewer/assets.hpp"
 
 namespace pmtok {
@@ -30,12 +31,6 @@ std::string base64(const std::string& bytes) {
         out += left > 2 ? kDigits[v & 63] : '=';
     }
     return out;
-}
-
-// Little-endian bytes of unsigned values, as the page's typed arrays read them.
-template <typename T>
-void append_le(std::string& out, T v) {
-    for (size_t k = 0; k < sizeof(T); ++k) out += char((v >> (8 * k)) & 0xFF);
 }
 
 void append_point(std::string& out, const GridPoint& p, uint32_t bins) {
@@ -61,7 +56,8 @@ std::string html_escape(const std::string& s) {
     return out;
 }
 
-// The data block (docs/pictures.md): JSON whose arrays are base64 of little-endian typed arrays. The
+// The data block (docs/pictures.md): JSON whose arrays are base64 of little-endian typed arrays
+// (append_le). The
 // library replays the chain once (LodCursor), so the page only moves the corners recorded here.
 std::string data_block(const ProgressiveMesh& pm, Scheme scheme) {
     const uint32_t bins = pm.base.bins;
