@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Units per second of pmtok.dask with 1..N workers against `pmtok dataset --jobs 1..N` and against
-N independent `pmtok dataset --shard K/N` processes on the same units, and Dask's overhead per shard. A benchmark, not a test: it prints figures and ratios and
+N hand-run `pmtok dataset --shard K/N` processes on the same units, and Dask's overhead per shard. A benchmark, not a test: it prints figures and ratios and
 asserts nothing about time (docs/performance.md, *Distributed builds*).
 
 usage: PYTHONPATH=build/python /usr/bin/python3 bench/dask_bench.py [--corpus DIR] [--augment 4]
@@ -79,12 +79,13 @@ def main():
             return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime), None, None
 
         def run_slices(n, out):
-            # N independent `pmtok dataset --shard K/N` processes at once: no coordination at all, so
-            # their speed-up over one is what this machine gives N-way work (the ceiling for the others).
+            # N independent `pmtok dataset --shard K/N --jobs 1` processes at once, the hand-run array
+            # jobs pmtok.dask replaces: no coordination at all, but slices of inputs (i % N) whose work
+            # differs, so the run lasts as long as the heaviest slice.
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.monotonic()
             runs = [subprocess.Popen([a.cli, "dataset", *inputs, "--out", str(out / str(k)), *cli_options,
-                                      "--shard", f"{k}/{n}"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                      "--shard", f"{k}/{n}", "--jobs", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
                     for k in range(n)]
             for r in runs:
                 r.wait()
@@ -127,9 +128,9 @@ def main():
         print("ratios:")
         print(f"  speed-up, {top} workers over 1:       {wall[('dask', 1)] / wall[('dask', top)]:.2f}  (target >= {0.9 * top:.1f})")
         print(f"  speed-up, --jobs {top} over --jobs 1:  {wall[('cli', 1)] / wall[('cli', top)]:.2f}")
-        ceiling = wall[("slices", 1)] / wall[("slices", top)]
-        print(f"  speed-up, {top} independent processes over 1 (this machine's ceiling): {ceiling:.2f}")
-        print(f"  pmtok.dask's speed-up over the ceiling: {wall[('dask', 1)] / wall[('dask', top)] / ceiling:.3f}")
+        print(f"  speed-up, {top} x --shard K/{top} over one process: {wall[('slices', 1)] / wall[('slices', top)]:.2f}")
+        print(f"  units/s of pmtok.dask, {top} workers, over {top} x --shard K/{top}: "
+              f"{wall[('slices', top)] / wall[('dask', top)]:.3f}")
         for n in range(1, top + 1):
             print(f"  units/s of pmtok.dask over pmtok dataset, {n}: {wall[('cli', n)] / wall[('dask', n)]:.3f}")
         # What the speed-up would be if every worker had a core of its own: the share of the workers'
