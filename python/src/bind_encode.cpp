@@ -193,7 +193,7 @@ coordinates in [-1, 1], or the grid coordinates themselves.)doc");
         .def_readonly("faces", &PyEncodeResult::faces, "M's oriented faces: (M, 3) int64.")
         .def_readonly("stats", &PyEncodeResult::stats,
                       "Sequence statistics: faces, base_faces, vsplits, boundary_vsplits, dropped_vsplits, tokens, "
-                      "meshxl_ratio, without_halfedge_tokens.")
+                      "meshxl_ratio, without_halfedge_tokens, and with the compact scheme escapes.")
         .def_readonly("report", &PyEncodeResult::report, "What cleaning did (the CleanReport fields).")
         .def_readonly("read_report", &PyEncodeResult::read_report,
                       "What reading noticed (format, triangulated polygons, ...).")
