@@ -108,6 +108,8 @@ def main():
         for r in range(a.repeat):
             for kind, run in (("cli", run_cli), ("slices", run_slices), ("dask", run_dask)):
                 for n in range(1, a.workers + 1):
+                    if kind == "slices" and n == 1:
+                        continue  # one slice of one is `pmtok dataset --jobs 1`, already run
                     out = scratch / f"{kind}-{n}-{r}"
                     load = os.getloadavg()[0]
                     result = run(n, out) + (load,)
@@ -128,7 +130,7 @@ def main():
         print("ratios:")
         print(f"  speed-up, {top} workers over 1:       {wall[('dask', 1)] / wall[('dask', top)]:.2f}  (target >= {0.9 * top:.1f})")
         print(f"  speed-up, --jobs {top} over --jobs 1:  {wall[('cli', 1)] / wall[('cli', top)]:.2f}")
-        print(f"  speed-up, {top} x --shard K/{top} over one process: {wall[('slices', 1)] / wall[('slices', top)]:.2f}")
+        print(f"  speed-up, {top} x --shard K/{top} over one process: {wall[('cli', 1)] / wall[('slices', top)]:.2f}")
         print(f"  units/s of pmtok.dask, {top} workers, over {top} x --shard K/{top}: "
               f"{wall[('slices', top)] / wall[('dask', top)]:.3f}")
         for n in range(1, top + 1):
