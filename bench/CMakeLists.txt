@@ -25,3 +25,11 @@ target_link_libraries(pmtok_bench PRIVATE pmtok_bench_cases pmtok benchmark::ben
 add_executable(pmtok_bench_memory memory.cpp)
 target_compile_options(pmtok_bench_memory PRIVATE ${PMTOK_WARNINGS})
 target_link_libraries(pmtok_bench_memory PRIVATE pmtok_bench_cases pmtok)
+
+# split_fields: the compact layout's split fields on a corpus, one line per split, for costing
+# candidate layouts offline (docs/format.md, "Why joint tokens"). Internal headers: it replays the
+# decoder's own mesh.
+add_executable(pmtok_split_fields split_fields.cpp)
+target_compile_options(pmtok_split_fields PRIVATE ${PMTOK_WARNINGS})
+target_include_directories(pmtok_split_fields PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pmtok_split_fields PRIVATE pmtok)

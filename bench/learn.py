@@ -10,7 +10,8 @@ scheme and seed on stdout (progress on stderr):
 
   scheme             the layout: meshxl (the face list alone, 9 coordinates per face in M0's canonical
                      order, between <bos> and <eos>: the baseline), vertexregen, compact (what
-                     `--scheme compact` writes in this build), compact-v1 (0.3.0's compact layout)
+                     `--scheme compact` writes in this build), compact-v2 (1.0.0's compact layout),
+                     compact-v1 (0.3.0's compact layout)
   seed               the model's initialization and the order of its training windows
   tokens_per_face    held-out tokens (<bos>, <sep>, <eos> included) / held-out faces of the full meshes
   bits_per_face      the held-out negative log-likelihood in bits, summed over every token after <bos>
@@ -61,9 +62,9 @@ sys.path.insert(0, os.path.join(HERE, "..", "build", "python"))  # the build's m
 import pmtok  # noqa: E402
 import pmtok.torch as pt  # noqa: E402
 
-# The pmtok scheme that writes 0.3.0's compact layout.
-COMPACT_V1 = "compact-v1"
-PMTOK_SCHEME = {"vertexregen": "vertexregen", "compact": "compact", "compact-v1": COMPACT_V1, "meshxl": "vertexregen"}
+# The pmtok scheme each benchmark scheme encodes with (meshxl is built from vertexregen's M0 order).
+PMTOK_SCHEME = {"vertexregen": "vertexregen", "compact": "compact", "compact-v2": "compact-v2",
+                "compact-v1": "compact-v1", "meshxl": "vertexregen"}
 
 # The one model (fixed: change them only for every scheme at once).
 WIDTH, DEPTH, HEADS, CONTEXT, BATCH = 64, 3, 2, 128, 16  # BATCH x CONTEXT tokens per step
@@ -357,7 +358,7 @@ def run(scheme, seed, data, steps, bins, samples):
 def main():
     default_corpus = os.path.normpath(os.path.join(HERE, "..", "..", "shared", "corpus", "dev"))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--schemes", default="meshxl,vertexregen,compact,compact-v1",
+    ap.add_argument("--schemes", default="meshxl,vertexregen,compact,compact-v2,compact-v1",
                     help="comma-separated, of " + ", ".join(PMTOK_SCHEME))
     ap.add_argument("--minutes", type=float, default=10, help="budget per scheme and seed (default 10)")
     ap.add_argument("--seeds", type=int, default=2, help="seeds 0 .. K-1 (default 2)")
@@ -390,7 +391,7 @@ def main():
     if args.max_faces:
         paths = [p for p in paths if face_count(p) <= args.max_faces]
     start = time.perf_counter()
-    key = [os.path.abspath(args.corpus), schemes, args.variants, args.bins, args.max_faces]
+    key = [pmtok.__version__, os.path.abspath(args.corpus), schemes, args.variants, args.bins, args.max_faces]
     data = None
     if args.cache and os.path.exists(args.cache):
         with open(args.cache, "rb") as f:

@@ -25,9 +25,9 @@ using pmtok::testing::fed;
 namespace {
 
 // The goldens and the malformed cases are spelled in 0.3.0's ids (compact-v1); the layout-generic
-// tests run on both layouts, each against its own split order.
+// tests run on every layout, each against its own split order.
 const Vocabulary kVocab = Vocabulary::compact_v1(128);
-const Vocabulary kLayouts[] = {Vocabulary::compact(128), Vocabulary::compact_v1(128)};
+const Vocabulary kLayouts[] = {Vocabulary::compact(128), Vocabulary::compact_v2(128), Vocabulary::compact_v1(128)};
 const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10}, T{3, 3, 3};
 // compact-v1 for 128 bins: <pad> 0, <eos> 2, <sep> 3, <nil> 4, <bos> 5, coordinate q at
 // 6 + q, low digit d at 134 + d, high digit d at 390 + d, offset cell i at 646 + i (i < 729), block
@@ -70,8 +70,8 @@ TEST(CompactVocabulary, LayoutAndJson) {
     EXPECT_NE(kVocab.to_json().find("\"scheme\":\"compact\""), std::string::npos);
     EXPECT_EQ(kVocab.to_json().find("layout"), std::string::npos);
     // Layout 2: the same kinds one id later, <bos> 6 (5 is compact-v1's), and its layout in the JSON.
-    const Vocabulary v2 = Vocabulary::compact(128);
-    EXPECT_EQ(v2.scheme, Scheme::compact);
+    const Vocabulary v2 = Vocabulary::compact_v2(128);
+    EXPECT_EQ(v2.scheme, Scheme::compact_v2);
     EXPECT_EQ(v2.bos, 6);
     EXPECT_EQ(v2.size(), kVocab.size() + 1);
     EXPECT_EQ(v2.coord_offset, kVocab.coord_offset + 1);
@@ -79,8 +79,8 @@ TEST(CompactVocabulary, LayoutAndJson) {
     EXPECT_EQ(Vocabulary::from_json(v2.to_json()), v2);
     EXPECT_NE(v2.to_json().find("\"scheme\":\"compact\",\"layout\":2"), std::string::npos) << v2.to_json();
     std::string next = v2.to_json();
-    next.replace(next.find("\"layout\":2"), 10, "\"layout\":3");
-    pmtok::testing::expect_error([&] { Vocabulary::from_json(next); }, ErrorKind::parse, "compact layout version 3");
+    next.replace(next.find("\"layout\":2"), 10, "\"layout\":9");
+    pmtok::testing::expect_error([&] { Vocabulary::from_json(next); }, ErrorKind::parse, "compact layout version 9");
     EXPECT_EQ(scheme_from_string("compact-v1"), Scheme::compact_v1);
     EXPECT_STREQ(to_string(Scheme::compact_v1), "compact-v1");
     // Files from before the scheme field are vertexregen; an unknown scheme is refused by name.
@@ -198,7 +198,7 @@ TEST(CompactRoundtrip, CoarseAndFineGridsRoundTripEscapingOnlyOutOfReach) {
         const Prepared p = prepare(gen::torus(10, 6), {bins});
         ASSERT_TRUE(p.accepted()) << bins << ": " << p.detail;
         const ProgressiveMesh pm = simplify(p.mesh);
-        for (Scheme scheme : {Scheme::compact, Scheme::compact_v1}) {
+        for (Scheme scheme : {Scheme::compact, Scheme::compact_v2, Scheme::compact_v1}) {
         const Vocabulary v = Vocabulary::for_scheme(scheme, bins);
         SequenceStats st;
         const std::vector<Token> tokens = serialize(pm, v, 0, &st);
@@ -216,7 +216,8 @@ TEST(CompactRoundtrip, CoarseAndFineGridsRoundTripEscapingOnlyOutOfReach) {
 TEST(CompactMask, ExactOnPrefixesOfRealSequences) {
     for (const Vocabulary& v : kLayouts)
         for (const Mesh& m : {gen::icosphere(1), gen::grid(4), gen::open_fan(5), gen::torus(8, 5)}) {
-            expect_mask_exact_along(serialize(in_sequence_order(encode_generated(m), v.scheme), v), v, 5);
+            expect_mask_exact_along(serialize(in_sequence_order(encode_generated(m), v.scheme), v), v,
+                                    5 * pmtok::testing::test_every());
         }
 }
 
@@ -228,10 +229,14 @@ TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
     std::mt19937 rng(4242);
     const Mesh meshes[] = {gen::icosphere(1), gen::grid(5), gen::torus(8, 5), gen::open_fan(6)};
     size_t decoded = 0;
-    for (uint32_t bins : {128u, 8u, 4u, 512u, 129u, 9u})  // compact at 128, 8, 4, 512; compact-v1 at 129, 9
-    {
-        const Vocabulary v = bins % 2 ? Vocabulary::compact_v1(bins - 1) : Vocabulary::compact(bins);
-        bins = v.bins;
+    // compact at 128, 8, 4, 512; compact-v2 at 128 and 8; compact-v1 at 128 and 9.
+    const std::pair<Scheme, uint32_t> runs[] = {{Scheme::compact, 128},   {Scheme::compact, 8},
+                                                {Scheme::compact, 4},     {Scheme::compact, 512},
+                                                {Scheme::compact_v2, 128}, {Scheme::compact_v2, 8},
+                                                {Scheme::compact_v1, 128}, {Scheme::compact_v1, 9}};
+    for (const auto& run : runs) {
+        const Vocabulary v = Vocabulary::for_scheme(run.first, run.second);
+        const uint32_t bins = v.bins;
         size_t walks = 0;
         for (const Mesh& m : meshes) {
             const Prepared p = prepare(m, {bins});
@@ -243,7 +248,8 @@ TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
             const std::vector<Token> tokens = serialize(in_sequence_order(simplify(p.mesh), v.scheme), v);
             std::vector<Token> prefix(tokens.begin(), tokens.begin() + long(sep_index(tokens)) + 1);
             Decoder d = fed(prefix, v);
-            for (int step = 0; step < 1000 && d.phase() != Decoder::Phase::done; ++step) {
+            const size_t steps = 1000 / pmtok::testing::test_every();
+            for (size_t step = 0; step < steps && d.phase() != Decoder::Phase::done; ++step) {
                 const std::vector<uint64_t> mask = d.allowed();
                 std::vector<Token> choices;
                 for (Token t = 0; t < v.size(); ++t) {

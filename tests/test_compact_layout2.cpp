@@ -1,4 +1,4 @@
-// What layout 2 of the compact scheme adds to 0.3.0's (compact-v1): s as a skip from the previous s,
+// What layout 2 (compact-v2: 1.0.0's --scheme compact) adds to 0.3.0's (compact-v1): s as a skip from the previous s,
 // the batched split order the pipeline writes, its own <bos>, and token files that record the layout
 // (0.3.0's files still decode, as compact-v1). test_compact.cpp runs the layout-generic checks
 // (every level, the mask, truncation, budgets) on both layouts.
@@ -20,7 +20,7 @@ using namespace pmtok;
 
 namespace {
 
-const Vocabulary kV2 = Vocabulary::compact(128), kV1 = Vocabulary::compact_v1(128);
+const Vocabulary kV2 = Vocabulary::compact_v2(128), kV1 = Vocabulary::compact_v1(128);
 const GridPoint A{0, 0, 0}, B{10, 0, 0}, C{0, 10, 0}, D{0, 0, 10};
 // Layout 2 for 128 bins: <bos> 6, coordinate q at 7 + q, low digit d at 135 + d, offset cell i at 647 + i.
 constexpr Token bos = 6, eos = 2, sep = 3;
@@ -83,7 +83,7 @@ TEST(CompactLayout2, BatchedOrderIsAPermutationWithValidLevelsAndShortSkips) {
     for (const Mesh& m : {gen::icosphere(4), gen::torus(40, 24), gen::grid(20), gen::open_fan(60)}) {
         const Prepared p = prepare(m, {128});
         ASSERT_TRUE(p.accepted());
-        const ProgressiveMesh pm = simplify(p.mesh), order = in_sequence_order(pm, Scheme::compact);
+        const ProgressiveMesh pm = simplify(p.mesh), order = in_sequence_order(pm, Scheme::compact_v2);
         ASSERT_EQ(order.splits.size(), pm.splits.size());
         std::vector<VSplit> a = pm.splits, b = order.splits;
         auto less = [](const VSplit& x, const VSplit& y) { return x.t < y.t; };  // t is unique
@@ -122,11 +122,11 @@ TEST(CompactLayout2, BatchedOrderIsAPermutationWithValidLevelsAndShortSkips) {
 
 TEST(CompactLayout2, PipelineWritesTheBatchedOrderAndRoundTrips) {
     EncodeOptions o;
-    o.scheme = Scheme::compact;
+    o.scheme = Scheme::compact_v2;
     const EncodeResult r = encode_mesh(gen::torus(64, 40), o);  // past 256 vertices: v1's s takes 2 digits
     ASSERT_TRUE(r.accepted());
     EXPECT_EQ(r.tokens, serialize(r.progressive, kV2));
-    EXPECT_EQ(r.progressive.splits, in_sequence_order(simplify(r.prepared.mesh), Scheme::compact).splits);
+    EXPECT_EQ(r.progressive.splits, in_sequence_order(simplify(r.prepared.mesh), Scheme::compact_v2).splits);
     EXPECT_TRUE(verify_roundtrip(r.tokens, kV2, r.prepared.mesh).exact);
     EXPECT_EQ(serialize(decode(r.tokens, kV2), kV2), r.tokens);  // decode then serialize: the same bytes
     o.scheme = Scheme::compact_v1;
@@ -172,11 +172,11 @@ TEST(CompactLayout2, TokenFilesRecordTheLayout) {
     pmtok::testing::expect_error([&] { parse_token_file(wrong, "w.json", 128); }, ErrorKind::parse,
                                  "w.json: token file version 2 does not match its vocabulary (compact-v1)");
     std::string next = json;
-    next.replace(next.find("\"version\": 2"), 12, "\"version\": 3");
+    next.replace(next.find("\"version\": 2"), 12, "\"version\": 4");
     pmtok::testing::expect_error([&] { parse_token_file(next, "n.json", 128); }, ErrorKind::parse,
-                                 "n.json: unsupported token file version 3");
-    std::string layout3 = json;
-    layout3.replace(layout3.find("\"layout\":2"), 10, "\"layout\":3");
-    pmtok::testing::expect_error([&] { parse_token_file(layout3, "l.json", 128); }, ErrorKind::parse,
-                                 "l.json: vocabulary: compact layout version 3");
+                                 "n.json: unsupported token file version 4");
+    std::string layout9 = json;
+    layout9.replace(layout9.find("\"layout\":2"), 10, "\"layout\":9");
+    pmtok::testing::expect_error([&] { parse_token_file(layout9, "l.json", 128); }, ErrorKind::parse,
+                                 "l.json: vocabulary: compact layout version 9");
 }

@@ -13,6 +13,7 @@
 #include "pmtok/error.hpp"
 #include "pmtok/io.hpp"
 #include "mesh_checks.hpp"
+#include "test_support.hpp"
 #include "pmtok/pipeline.hpp"
 
 using namespace pmtok;
@@ -28,7 +29,10 @@ std::vector<std::string> corpus_files() {
         if (entry.is_regular_file() && format_from_path(entry.path().string()) != MeshFormat::unknown)
             files.push_back(entry.path().string());
     std::sort(files.begin(), files.end());
-    return files;
+    const size_t every = pmtok::testing::test_every();
+    std::vector<std::string> kept;
+    for (size_t i = 0; i < files.size(); i += every) kept.push_back(files[i]);
+    return kept;
 }
 
 // The mesh of a corpus file, or nothing when it does not read (with its error's kind in `why`).
@@ -114,8 +118,10 @@ TEST(Corpus, EveryMeshIsRejectedWithAReasonOrRoundTripsExactly) {
                   << t.disks << " disks above one triangle\n";
         EXPECT_EQ(t.exact, t.accepted);
     }
-    EXPECT_EQ(totals[Engine::fast].accepted, kDevMeshesAccepted);
-    EXPECT_EQ(totals[Engine::cgal].accepted, kDevMeshesAccepted);  // the same preparation
+    if (pmtok::testing::test_every() == 1) {
+        EXPECT_EQ(totals[Engine::fast].accepted, kDevMeshesAccepted);
+    }
+    EXPECT_EQ(totals[Engine::cgal].accepted, totals[Engine::fast].accepted);  // the same preparation
 }
 
 TEST(Corpus, RepairKeepsMoreMeshesAndTheyRoundTrip) {
@@ -216,14 +222,19 @@ TEST(Corpus, CutRepairKeepsMeshesWholeAndTheyRoundTrip) {
 }
 
 // Both schemes on the dev corpus: every compact sequence decodes back exactly (every level checked),
-// and the vertexregen sequences are the very bytes pmtok wrote before the compact scheme existed (a
-// checksum over all of them, taken with main's build before the change). Prints the compact
+// the vertexregen sequences are the very bytes pmtok wrote before the compact scheme existed, and
+// the compact-v2 sequences the bytes pmtok 1.0.0 wrote for --scheme compact (checksums over all of
+// them, each taken with the build before the change). Prints the compact
 // ratio per corpus source, the share of escaped t and of M0 (docs/performance.md quotes them).
 TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
     const std::vector<std::string> files = corpus_files();
     if (files.empty()) GTEST_SKIP() << "no corpus at " << PMTOK_CORPUS_DIR << "/dev";
-    uint64_t hash = 1469598103934665603ull;  // FNV-1a over (length as 8 bytes, tokens as u16 LE) per mesh
-    auto mix = [&](uint8_t b) { hash = (hash ^ b) * 1099511628211ull; };
+    uint64_t hash = 1469598103934665603ull, hash_v2 = hash;  // FNV-1a over (length as 8 bytes, tokens as u16 LE) per mesh
+    auto mix_into = [](uint64_t& h, const std::vector<Token>& tokens) {
+        auto mix = [&](uint8_t b) { h = (h ^ b) * 1099511628211ull; };
+        for (int i = 0; i < 8; ++i) mix(uint8_t(uint64_t(tokens.size()) >> (8 * i)));
+        for (Token t : tokens) mix(uint8_t(t)), mix(uint8_t(t >> 8));
+    };
     struct Totals {
         size_t faces = 0, tokens = 0, base_tokens = 0, vsplits = 0, escapes = 0, vertexregen = 0, v1 = 0;
     };
@@ -236,10 +247,9 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
         const EncodeResult r = encode_mesh(*mesh);
         if (!r.accepted()) continue;
         ++meshes;
-        for (int i = 0; i < 8; ++i) mix(uint8_t(uint64_t(r.tokens.size()) >> (8 * i)));
-        for (Token t : r.tokens) mix(uint8_t(t)), mix(uint8_t(t >> 8));
+        mix_into(hash, r.tokens);
 
-        // Layout 2 in the order the pipeline writes it, and 0.3.0's layout (compact-v1) in the engine's.
+        // Layout 3 in the order the pipeline writes it, and 0.3.0's layout (compact-v1) in the engine's.
         const Vocabulary compact = Vocabulary::compact(r.prepared.mesh.bins),
                          v1 = Vocabulary::compact_v1(r.prepared.mesh.bins);
         SequenceStats st, st1;
@@ -248,6 +258,8 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
         EXPECT_TRUE(v.exact) << path << ": " << v.problem;
         const std::vector<Token> old = serialize(r.progressive, v1, 0, &st1);
         const VerifyResult vo = verify_roundtrip(old, v1, r.prepared.mesh);
+        const Vocabulary v2 = Vocabulary::compact_v2(r.prepared.mesh.bins);
+        mix_into(hash_v2, serialize(in_sequence_order(r.progressive, Scheme::compact_v2), v2));
         EXPECT_TRUE(vo.exact) << path << ": compact-v1: " << vo.problem;
         for (const std::string& source : {fs::relative(path, dev).begin()->string(), std::string("all")}) {
             Totals& t = by_source[source];
@@ -264,7 +276,12 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
                   << ", M0 share " << double(t.base_tokens) / t.tokens
                   << ", tokens per vsplit (with <bos> <sep> <eos>) " << double(t.tokens - t.base_tokens) / t.vsplits
                   << "\n";
-    EXPECT_EQ(meshes, kDevMeshesAccepted);
-    EXPECT_EQ(hash, 0xe6f3458f2ef6cec3ull) << "the vertexregen sequences of the dev corpus changed";
+    if (pmtok::testing::test_every() == 1) {
+        EXPECT_EQ(meshes, kDevMeshesAccepted);
+    }
+    if (pmtok::testing::test_every() == 1) {
+        EXPECT_EQ(hash, 0xe6f3458f2ef6cec3ull) << "the vertexregen sequences of the dev corpus changed";
+        EXPECT_EQ(hash_v2, 0x67a18799ccb3479full) << "the compact-v2 sequences are not 1.0.0's --scheme compact";
+    }
     EXPECT_LE(double(by_source["all"].tokens) / (9.0 * by_source["all"].faces), 0.35);
 }

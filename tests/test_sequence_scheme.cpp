@@ -59,14 +59,15 @@ TEST(SequenceScheme, TokenZeroNamesTheScheme) {
         EXPECT_EQ(Vocabulary::for_scheme(s, 4096).bos, v.bos);
     }
     EXPECT_EQ(scheme_of({1}), Scheme::vertexregen);
-    EXPECT_EQ(scheme_of({6}), Scheme::compact);
+    EXPECT_EQ(scheme_of({7}), Scheme::compact);
+    EXPECT_EQ(scheme_of({6}), Scheme::compact_v2);  // 1.0.0's compact layout
     EXPECT_EQ(scheme_of({5}), Scheme::compact_v1);  // 0.3.0's compact layout
     EXPECT_EQ(scheme_of({}), std::nullopt);
     EXPECT_EQ(scheme_of({0, 1}), std::nullopt);
-    EXPECT_EQ(scheme_of({7}), std::nullopt);
+    EXPECT_EQ(scheme_of({8}), std::nullopt);
     // Token 0 of no scheme: vertexregen's vocabulary, so the decoder names expected_bos at token 0.
-    EXPECT_EQ(vocabulary_of({7, 2}, 32), Vocabulary::reference(32));
-    EXPECT_EQ(vocabulary_of({7, 2}, 32, Scheme::compact), Vocabulary::compact(32));
+    EXPECT_EQ(vocabulary_of({8, 2}, 32), Vocabulary::reference(32));
+    EXPECT_EQ(vocabulary_of({8, 2}, 32, Scheme::compact), Vocabulary::compact(32));
 }
 
 TEST(SequenceScheme, AGivenSchemeThatDisagreesWithTokenZeroIsAnErrorNamingBoth) {

@@ -16,6 +16,15 @@
 
 namespace pmtok::testing {
 
+// PMTOK_TEST_EVERY=K (CI's sanitizer stage sets 4): the heaviest tests (the dev corpus loops, the
+// exhaustive mask walks) take every K-th mesh or 1/K of their steps. Memory and undefined-behaviour
+// errors show on any input; the Release suite runs the full counts (K = 1, the default).
+inline size_t test_every() {
+    const char* k = std::getenv("PMTOK_TEST_EVERY");
+    const long v = k ? std::atol(k) : 1;
+    return v > 1 ? size_t(v) : 1;
+}
+
 // `call()` must throw pmtok::Error of `kind` whose message contains `reason`.
 template <typename Call>
 void expect_error(Call&& call, ErrorKind kind, const std::string& reason) {

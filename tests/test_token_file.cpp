@@ -291,7 +291,8 @@ TEST(TokenFile, MalformedJson) {
     expect_parse_error(good.substr(0, good.size() / 2), "malformed JSON");
     expect_parse_error("{\"tokens\": [1, 2]}", "not a token file");
     expect_parse_error(replaced("\"pmtok.tokens\"", "\"other\""), "not a token file");
-    expect_parse_error(replaced("\"version\": 1", "\"version\": 3"), "unsupported token file version 3");
+    expect_parse_error(replaced("\"version\": 1", "\"version\": 4"), "unsupported token file version 4");
+    expect_parse_error(replaced("\"version\": 1", "\"version\": 3"), "token file version 3 does not match its vocabulary (vertexregen)");
     // Version 2 is the compact layout 2's (tests/test_compact_layout2.cpp): refused with another vocabulary.
     expect_parse_error(replaced("\"version\": 1", "\"version\": 2"), "token file version 2 does not match its vocabulary (vertexregen)");
     expect_parse_error(replaced("\"tokens\": [1, ", "\"tokens\": [1.5, "),

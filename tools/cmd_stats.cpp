@@ -121,7 +121,8 @@ int run_stats(const StatsOptions& o) {
         for (const auto& [reason, n] : rejected) std::printf("  rejected %-20s %zu\n", reason.c_str(), n);
         std::printf("\n%-32s %12s\n", "tokens relative to MeshXL", "ratio");
         std::printf("%-32s %12.4f\n", "MeshXL (9 per face)", 1.0);
-        std::printf("%-32s %12.4f\n", eo.scheme == Scheme::compact_v1 ? "pmtok (compact-v1 scheme)" : compact ? "pmtok (compact scheme)" : "pmtok", pmtok_ratio);
+        const std::string label = compact ? "pmtok (" + std::string(to_string(eo.scheme)) + " scheme)" : "pmtok";
+        std::printf("%-32s %12.4f\n", label.c_str(), pmtok_ratio);
         std::printf("%-32s %12.4f\n", "pmtok without half-edge", nohe_ratio);
         std::printf("\n%-32s %12.1f\n", "mean M faces", mean_faces);
         std::printf("%-32s %12.1f\n", "mean M0 faces", mean_base);

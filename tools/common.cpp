@@ -47,8 +47,8 @@ CLI::Option* add_engine_option(CLI::App& app, std::string& engine) {
 
 CLI::Option* add_scheme_option(CLI::App& app, std::string& scheme) {
     return app
-        .add_option("--scheme", scheme, "Token scheme: vertexregen (the paper's layout), compact or compact-v1 (0.3.0's compact; docs/format.md)")
-        ->check(CLI::IsMember({"vertexregen", "compact", "compact-v1"}))
+        .add_option("--scheme", scheme, "Token scheme: vertexregen (the paper's layout), compact, compact-v2 (1.0.0's compact) or compact-v1 (0.3.0's compact; docs/format.md)")
+        ->check(CLI::IsMember({"vertexregen", "compact", "compact-v1", "compact-v2"}))
         ->capture_default_str();
 }
 

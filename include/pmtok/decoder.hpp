@@ -39,6 +39,7 @@ enum class DecodeError {
     t_off_grid,          // compact: the offset token puts t outside the grid
     escape_in_reach,     // compact: t written as 3 coordinates although an offset token reaches it
     lr_not_pair,         // compact: the (l, r) number is not below the count of pairs s's ring has
+    joint_required,      // compact layout 3: a skip and pair written as two numbers that have a joint token
 };
 const char* to_string(DecodeError error);
 

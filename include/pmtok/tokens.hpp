@@ -3,9 +3,11 @@
 // M0 is MeshXL style: 9 coordinate tokens per face (x, y, z of each corner) in canonical order.
 // vertexregen (the default, the paper's layout): a vsplit is s l r t, 3 coordinates each, with
 // <nil> (one token) for a missing l or r.
-// compact: the splits in batches of independent splits; s is a skip from the previous s, l and r
-// together one number (their places in s's ring), both as digit tokens; t is one offset token from a
-// point s, l and r give, or, when farther, a block and an offset or 3 coordinates.
+// compact (layout 3): the splits in batches of independent splits; s is a skip from the previous s,
+// l and r together one number (their places in s's ring, the most even split of the ring first); a
+// short skip and a small pair are one joint token, else each is digit tokens; t is one offset token
+// from a point s, l and r give, or, when farther, a block and an offset or 3 coordinates.
+// compact-v2: 1.0.0's compact layout (layout 2: no joint tokens, pairs in ring order), still written.
 // compact-v1: 0.3.0's compact layout (the engine's order, s as a vertex number), still written.
 #pragma once
 
@@ -22,18 +24,21 @@ namespace pmtok {
 
 using Token = uint16_t;
 
-enum class Scheme { vertexregen, compact, compact_v1 };
+enum class Scheme { vertexregen, compact, compact_v1, compact_v2 };
 // The compact layouts share their token kinds (digits, offsets, blocks) and decoder.
 inline bool is_compact(Scheme scheme) { return scheme != Scheme::vertexregen; }
+// The layout number a compact scheme's files record: compact 3, compact-v2 2, compact-v1 1 (written
+// without one, as 0.3.0 did); 0 for vertexregen.
+uint32_t compact_layout_of(Scheme scheme);
 const char* to_string(Scheme scheme);
-// "vertexregen", "compact" or "compact-v1"; throws pmtok::Error(invalid_argument) otherwise.
+// "vertexregen", "compact", "compact-v1" or "compact-v2"; throws pmtok::Error(invalid_argument) otherwise.
 Scheme scheme_from_string(const std::string& name);
 
 // Token ids. The reference layout (default): <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, and grid
 // value q is token q + 5; size bins + 5.
 // The compact schemes keep <pad> <eos> <sep> <nil> at 0, 2, 3, 4, never use id 1 (vertexregen's
-// <bos>) and have their own <bos>: 5 for compact-v1, 6 for compact (which never uses 5), so the first
-// token of any file names its scheme and layout; then the coordinates, the digits and the offsets
+// <bos>) and have their own <bos>: 5 for compact-v1, 6 for compact-v2, 7 for compact (each never
+// uses the older layouts' <bos>), so the first token of any file names its scheme and layout; then the coordinates, the digits and the offsets
 // (see the compact_* members).
 struct Vocabulary {
     Scheme scheme = Scheme::vertexregen;
@@ -57,9 +62,11 @@ struct Vocabulary {
     static Vocabulary coordinates_first(uint32_t bins);
     // The compact scheme's layout for `bins`.
     static Vocabulary compact(uint32_t bins);
-    // 0.3.0's compact layout (scheme compact-v1): the same token kinds, <bos> 5 and every id one lower.
+    // 1.0.0's compact layout 2 (scheme compact-v2): no joint tokens, <bos> 6 and every id one lower.
+    static Vocabulary compact_v2(uint32_t bins);
+    // 0.3.0's compact layout (scheme compact-v1): layout 2's token kinds, <bos> 5 and every id two lower.
     static Vocabulary compact_v1(uint32_t bins);
-    // reference(bins), compact(bins) or compact_v1(bins).
+    // reference(bins), compact(bins), compact_v1(bins) or compact_v2(bins).
     static Vocabulary for_scheme(Scheme scheme, uint32_t bins);
 
     size_t size() const;  // highest id + 1
@@ -75,14 +82,22 @@ struct Vocabulary {
         return (2 * coarse_radius + 1) * (2 * coarse_radius + 1) * (2 * coarse_radius + 1) - 1;
     }
     bool is_coarse(Token t) const { return t >= coarse_offset && uint32_t(t - coarse_offset) < coarse_count(); }
+    // compact (layout 3) only: a skip below joint_skips() and a pair number below joint_pairs() are
+    // one token, joint_offset() + skip * joint_pairs() + pair, after the blocks (0 joint tokens in the
+    // other layouts). Derived from the scheme, so the struct keeps 1.0's members (and ABI).
+    uint32_t joint_skips() const { return scheme == Scheme::compact ? 32 : 0; }
+    uint32_t joint_pairs() const { return scheme == Scheme::compact ? 32 : 0; }
+    Token joint_offset() const { return Token(coarse_offset + coarse_count()); }
+    uint32_t joint_count() const { return joint_skips() * joint_pairs(); }
+    bool is_joint(Token t) const { return t >= joint_offset() && uint32_t(t - joint_offset()) < joint_count(); }
     // Throws pmtok::Error(invalid_argument) when ids collide or exceed 16 bits, or bins is out of range.
     void validate() const;
 
     std::string to_json() const;
     // Throws pmtok::Error(parse) on malformed JSON or missing fields, or a scheme this pmtok does not
     // know; without a "scheme" field (files before it) the scheme is vertexregen. "compact" with
-    // "layout": 2 is the compact scheme; "compact" without "layout" (0.3.0's files) is compact-v1; any
-    // other layout is refused with its number.
+    // "layout": 3 is the compact scheme, with "layout": 2 (1.0.0's files) compact-v2, without
+    // "layout" (0.3.0's files) compact-v1; any other layout is refused with its number.
     static Vocabulary from_json(const std::string& json);
     bool operator==(const Vocabulary& o) const;
 };
@@ -91,7 +106,7 @@ struct Vocabulary {
 const std::vector<Scheme>& all_schemes();
 
 // The scheme a finished sequence names by its first token: each scheme's <bos> (vertexregen 1,
-// compact 5, whatever bins is) is an id that no other scheme's sequence starts with. nullopt for an
+// compact-v1 5, compact-v2 6, compact 7, whatever bins is) is an id that no other scheme's sequence starts with. nullopt for an
 // empty sequence or a first token that is no scheme's <bos>. This is the one place the rule lives:
 // every call that reads a finished sequence without being told its scheme asks it.
 std::optional<Scheme> scheme_of(const std::vector<Token>& tokens);
@@ -165,7 +180,7 @@ std::vector<Token> serialize(const ProgressiveMesh& pm, const Vocabulary& vocab,
                              SequenceStats* stats = nullptr);
 
 // pm with its splits in the order encoding in `scheme` writes them (encode_mesh, datasets): for the
-// compact scheme regrouped into batches of independent splits, each ascending by s's vertex number,
+// compact and compact-v2 schemes regrouped into batches of independent splits, each ascending by s's vertex number,
 // so that s's skips are short (docs/format.md §4a); the engine's order otherwise. serialize() writes
 // the order it is given (in any scheme) and decode() returns the order it reads. Every level is a
 // valid mesh and the last is pm's. Throws Error(invalid_argument) when a split does not apply.

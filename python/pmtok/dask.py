@@ -227,7 +227,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--shard-size", type=int, default=1000, help="Meshes (input x variant) per shard and task (default 1000)")
     ap.add_argument("--bins", type=int, default=128, help="Quantization bins per axis (default 128)")
     ap.add_argument("--engine", choices=["fast", "cgal", "reference"], default="fast", help="Simplification engine (default fast)")
-    ap.add_argument("--scheme", choices=["vertexregen", "compact", "compact-v1"], default="vertexregen",
+    ap.add_argument("--scheme", choices=["vertexregen", "compact", "compact-v1", "compact-v2"], default="vertexregen",
                     help="Token scheme (default vertexregen; docs/format.md)")
     ap.add_argument("--max-faces", type=int, default=0, help="Skip inputs with more faces (0: no limit)")
     ap.add_argument("--max-tokens", type=int, default=0, help="Truncate sequences to this length (0: no limit)")

@@ -25,6 +25,8 @@ py::dict vocabulary_dict(const Vocabulary& v) {
         d["delta_radius"] = v.delta_radius, d["delta_offset"] = v.delta_offset;
         d["coarse_radius"] = v.coarse_radius, d["coarse_offset"] = v.coarse_offset;
     }
+    if (v.joint_count())
+        d["joint_skips"] = v.joint_skips(), d["joint_pairs"] = v.joint_pairs(), d["joint_offset"] = v.joint_offset();
     d["size"] = v.size();
     return d;
 }
@@ -38,6 +40,10 @@ std::string vocabulary_repr(const Vocabulary& v) {
 template <typename T>
 py::object compact_field(const Vocabulary& v, T value) {
     return is_compact(v.scheme) ? py::object(py::int_(value)) : py::object(py::none());
+}
+template <typename T>
+py::object joint_field(const Vocabulary& v, T value) {
+    return v.joint_count() ? py::object(py::int_(value)) : py::object(py::none());
 }
 
 }  // namespace
@@ -71,6 +77,10 @@ or reads comes from it. Equal when every id is; picklable; hashable.)doc")
         .def_property_readonly("delta_offset", [](const Vocabulary& v) { return compact_field(v, v.delta_offset); })
         .def_property_readonly("coarse_radius", [](const Vocabulary& v) { return compact_field(v, v.coarse_radius); })
         .def_property_readonly("coarse_offset", [](const Vocabulary& v) { return compact_field(v, v.coarse_offset); })
+        // Layout 3's joint (skip, pair) tokens: None in the other layouts, which have none.
+        .def_property_readonly("joint_skips", [](const Vocabulary& v) { return joint_field(v, v.joint_skips()); })
+        .def_property_readonly("joint_pairs", [](const Vocabulary& v) { return joint_field(v, v.joint_pairs()); })
+        .def_property_readonly("joint_offset", [](const Vocabulary& v) { return joint_field(v, v.joint_offset()); })
         .def(
             "coord", [](const Vocabulary& v, uint16_t q) {
                 if (q >= v.bins) throw py::value_error("q: grid value " + std::to_string(q) + " is not below bins");
@@ -96,7 +106,8 @@ or reads comes from it. Equal when every id is; picklable; hashable.)doc")
         [](uint32_t bins, const std::string& scheme) { return vocabulary_dict(vocabulary_for(bins, scheme)); },
         py::arg("bins") = 128, py::kw_only(), py::arg("scheme") = "vertexregen",
         "Vocabulary(bins, scheme).to_dict(): vertexregen: <pad> 0, <bos> 1, <eos> 2, <sep> 3, <nil> 4, grid value q "
-        "is q + 5. compact: <bos> 5, coordinates from 6, then low digits, high digits, offsets and blocks "
+        "is q + 5. compact: <bos> 7, coordinates from 8, then low digits, high digits, offsets, blocks and "
+        "joint (skip, pair) tokens; compact-v2 <bos> 6 and compact-v1 <bos> 5, without joint tokens "
         "(docs/format.md).");
 
     m.def(

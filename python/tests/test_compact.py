@@ -12,7 +12,7 @@ def test_compact_encodes_shorter_and_round_trips_exactly():
     plain = pmtok.encode_file(str(DATA / "bunny.obj"))
     compact = pmtok.encode_file(str(DATA / "bunny.obj"), scheme="compact")
     assert plain.scheme == "vertexregen" and compact.scheme == "compact"
-    assert compact.tokens[0] == pmtok.vocabulary(scheme="compact")["bos"] == 6
+    assert compact.tokens[0] == pmtok.vocabulary(scheme="compact")["bos"] == 7
     assert len(compact.tokens) < 0.5 * len(plain.tokens)
     assert compact.stats["escapes"] <= compact.stats["vsplits"] and "escapes" not in plain.stats
     v, f = pmtok.decode(compact.tokens, scheme="compact")
@@ -29,6 +29,24 @@ def test_compact_encodes_shorter_and_round_trips_exactly():
     cut = pmtok.truncate_tokens(compact.tokens, 500, scheme="compact")
     assert len(cut) <= 500 and cut[-1] == pmtok.EOS
     assert np.array_equal(cut, pm.tokens(500, scheme="compact"))
+
+
+def test_compact_v2_is_1_0_0s_layout_and_layout_3_adds_joint_tokens():
+    v3, v2, v1 = (pmtok.Vocabulary(128, s) for s in ("compact", "compact-v2", "compact-v1"))
+    assert (v3.bos, v2.bos, v1.bos) == (7, 6, 5)
+    assert (v3.joint_skips, v3.joint_pairs, v3.joint_offset) == (32, 32, 1403) and v3.size == 2427
+    assert v2.joint_offset is None and v2.size == 1402 and "joint_offset" not in v2.to_dict()
+    assert v3.to_dict()["joint_offset"] == 1403
+    new = pmtok.encode_file(str(DATA / "bunny.obj"), scheme="compact")
+    old = pmtok.encode_file(str(DATA / "bunny.obj"), scheme="compact-v2")
+    assert old.scheme == "compact-v2" and old.tokens[0] == 6 and pmtok.scheme_of(old.tokens) == "compact-v2"
+    assert len(new.tokens) < len(old.tokens)
+    joint = (new.tokens >= v3.joint_offset) & (new.tokens < v3.size)
+    assert joint.sum() > 0.5 * new.stats["vsplits"]
+    # The same splits in the same order, whichever layout spells them.
+    assert pmtok.ProgressiveMesh.from_tokens(old.tokens) == pmtok.ProgressiveMesh.from_tokens(new.tokens)
+    v, f = pmtok.decode(old.tokens)
+    assert faces_over_positions(v, f) == faces_over_positions(old.grid_vertices, old.faces)
 
 
 def test_a_sequence_is_read_in_the_scheme_its_first_token_names():

@@ -1,6 +1,7 @@
 // The compact split phase (docs/format.md, "The compact scheme"): s as a skip from the previous s
-// (layout 2) or a vertex number (compact-v1), both below the vertex count, l and r as
-// one number (their places in s's canonical ring, <nil> included), t as one offset token from the
+// (layouts 2 and 3) or a vertex number (compact-v1), both below the vertex count, l and r as
+// one number (their places in s's canonical ring, <nil> included), in layout 3 both in one joint
+// token when the skip and the pair are small, t as one offset token from the
 // anchor, a block token and an offset within the block, or, beyond the blocks' reach, 3 coordinates. Numbers are digit
 // tokens: high* low, no leading zero. Every number below its bound is valid, so a number's check is a range check.
 #include <algorithm>
@@ -28,14 +29,24 @@ public:
 
     DecodeError check(Token t) const override {
         if (field_ == Field::t) return check_t(t);
+        const bool starts = field_ == Field::s && digits_ == 0;
+        if (starts && grid_full() && (vocab_.is_joint(t) || vocab_.is_low(t) || vocab_.is_high(t)))
+            return DecodeError::grid_full;
+        if (starts && vocab_.is_joint(t)) return check_joint(t - vocab_.joint_offset());
         if (!vocab_.is_low(t) && !vocab_.is_high(t)) return DecodeError::unexpected_token;
-        if (field_ == Field::lr) return number_ok(t, pairs_) ? DecodeError::none : DecodeError::lr_not_pair;
-        if (digits_ == 0 && grid_full()) return DecodeError::grid_full;
-        return number_ok(t, mesh_.positions().size()) ? DecodeError::none : DecodeError::s_not_vertex;
+        if (field_ == Field::lr) return number_ok(t, least_pair_, pairs_) ? DecodeError::none : DecodeError::lr_not_pair;
+        if (!number_ok(t, 0, mesh_.positions().size())) return DecodeError::s_not_vertex;
+        if (starts && vocab_.is_low(t) && !separate_skip_ok(t - vocab_.low_offset)) return DecodeError::joint_required;
+        return DecodeError::none;
     }
 
     void advance(Token t) override {
         if (field_ == Field::t) return advance_t(t);
+        if (field_ == Field::s && digits_ == 0 && vocab_.is_joint(t)) {
+            const uint32_t i = t - vocab_.joint_offset();
+            take_s(i / vocab_.joint_pairs());
+            return take_pair(i % vocab_.joint_pairs());
+        }
         if (vocab_.is_high(t)) {
             value_ = value_ * vocab_.digit_base + (t - vocab_.high_offset);
             ++digits_;
@@ -44,28 +55,22 @@ public:
         const uint64_t v = value_ * vocab_.digit_base + (t - vocab_.low_offset);
         value_ = 0, digits_ = 0;
         if (field_ == Field::s) {
-            s_ = skips_ ? compact::vertex_of_skip(previous_, v, mesh_.positions().size()) : uint32_t(v);
-            compact::canonical_ring(mesh_, s_, ring_, ring_boundary_);
-            pairs_ = compact::pair_count(ring_.size(), ring_boundary_);
+            take_s(v);
+            least_pair_ = v < vocab_.joint_skips() ? vocab_.joint_pairs() : 0;  // else it would be joint
             field_ = Field::lr;
             return;
         }
-        size_t a = 0, b = 0;
-        compact::pair_places(ring_.size(), ring_boundary_, v, a, b);
-        l_ = a < ring_.size() ? ring_[a] : kNil;
-        r_ = b < ring_.size() ? ring_[b] : kNil;
-        const GridPoint* lp = l_ != kNil ? &mesh_.positions()[l_] : nullptr;
-        const GridPoint* rp = r_ != kNil ? &mesh_.positions()[r_] : nullptr;
-        anchor_ = compact::anchor(mesh_.positions()[s_], lp, rp);
-        field_ = Field::t;
+        take_pair(v);
     }
 
     void fill(uint64_t* mask) const override {
         switch (field_) {
             case Field::s:
                 if (digits_ == 0 && grid_full()) return;
-                return allow_number(mask, mesh_.positions().size());
-            case Field::lr: return allow_number(mask, pairs_);
+                allow_number(mask, 0, mesh_.positions().size());
+                if (digits_ == 0) fill_joint(mask);
+                return;
+            case Field::lr: return allow_number(mask, least_pair_, pairs_);
             case Field::t: return fill_t(mask);
         }
     }
@@ -96,6 +101,60 @@ public:
 private:
     enum class Field { s, lr, t };
 
+    // ---- s and the pair -------------------------------------------------------------------------
+    void take_s(uint64_t v) {
+        s_ = skips_ ? compact::vertex_of_skip(previous_, v, mesh_.positions().size()) : uint32_t(v);
+        compact::canonical_ring(mesh_, s_, ring_, ring_boundary_);
+        pairs_ = compact::pair_count(ring_.size(), ring_boundary_);
+    }
+
+    void take_pair(uint64_t v) {
+        size_t a = 0, b = 0;
+        compact::pair_places(vocab_, ring_.size(), ring_boundary_, v, a, b);
+        l_ = a < ring_.size() ? ring_[a] : kNil;
+        r_ = b < ring_.size() ? ring_[b] : kNil;
+        const GridPoint* lp = l_ != kNil ? &mesh_.positions()[l_] : nullptr;
+        const GridPoint* rp = r_ != kNil ? &mesh_.positions()[r_] : nullptr;
+        anchor_ = compact::anchor(mesh_.positions()[s_], lp, rp);
+        field_ = Field::t;
+    }
+
+    // The pairs of the vertex `skip` names (layout 3's joint tokens are looked up by skip before
+    // the vertex's ring is walked): from a cache of each vertex's ring places, which a split
+    // clears for the vertices whose ring it changes (s, l, r; t is new).
+    uint64_t pairs_at_skip(uint64_t skip) const {
+        const uint32_t v = compact::vertex_of_skip(previous_, skip, mesh_.positions().size());
+        if (places_.size() < mesh_.positions().size()) places_.resize(mesh_.positions().size(), 0);
+        if (places_[v] == 0) {
+            bool boundary = false;
+            mesh_.ring(v, scratch_ring_, boundary);
+            places_[v] = uint32_t(scratch_ring_.size() + (boundary ? 1 : 0));
+        }
+        return uint64_t(places_[v]) * (places_[v] - 1);
+    }
+    void ring_changed(uint32_t v) {
+        if (v != kNil && v < places_.size()) places_[v] = 0;
+    }
+
+    DecodeError check_joint(uint32_t i) const {
+        const uint64_t skip = i / vocab_.joint_pairs(), pair = i % vocab_.joint_pairs();
+        if (skip >= mesh_.positions().size()) return DecodeError::s_not_vertex;
+        return pair < pairs_at_skip(skip) ? DecodeError::none : DecodeError::lr_not_pair;
+    }
+    // A short skip is written alone only when its vertex has a pair the joint tokens do not hold.
+    bool separate_skip_ok(uint64_t skip) const {
+        return skip >= vocab_.joint_skips() || pairs_at_skip(skip) > vocab_.joint_pairs();
+    }
+    void fill_joint(uint64_t* mask) const {
+        const uint64_t skips = std::min<uint64_t>(vocab_.joint_skips(), mesh_.positions().size());
+        for (uint64_t k = 0; k < skips; ++k) {
+            const uint64_t pairs = pairs_at_skip(k);
+            const size_t first = vocab_.joint_offset() + k * vocab_.joint_pairs();
+            allow_range(mask, first, first + std::min<uint64_t>(pairs, vocab_.joint_pairs()));
+            if (pairs <= vocab_.joint_pairs()) forbid(mask, Token(vocab_.low_offset + k));
+        }
+    }
+
     // ---- occupancy as bits -------------------------------------------------------------------
     // Up to 256 bins the offsets' mask reads a bit per cell: each (x, y) column is a row of words
     // (at most 2 MiB a decoder); above, it looks the columns up in the occupancy index.
@@ -124,17 +183,22 @@ private:
     // ---- numbers -----------------------------------------------------------------------------
     // Whether digit token t extends the number read so far towards some value below n. A high digit
     // needs a value with at least one more digit, the least of which is its prefix q times the base.
-    bool number_ok(Token t, uint64_t n) const {
+    // Values are in [least, n), least below the base (so only a one-digit number can be below it).
+    bool number_ok(Token t, uint64_t least, uint64_t n) const {
         const uint64_t base = vocab_.digit_base;
-        if (vocab_.is_low(t)) return value_ * base + (t - vocab_.low_offset) < n;
+        if (vocab_.is_low(t)) {
+            const uint64_t v = value_ * base + (t - vocab_.low_offset);
+            return v >= least && v < n;
+        }
         const uint64_t h = t - vocab_.high_offset;
         if (digits_ == 0 && h == 0) return false;  // no leading zero: one spelling per number
         return (value_ * base + h) * base < n;
     }
 
-    void allow_number(uint64_t* mask, uint64_t n) const {
+    void allow_number(uint64_t* mask, uint64_t least, uint64_t n) const {
         const uint64_t base = vocab_.digit_base, first = value_ * base;  // the low digits give first + d
-        if (n > first) allow_range(mask, vocab_.low_offset, vocab_.low_offset + std::min(base, n - first));
+        const uint64_t lo = least > first ? least - first : 0;
+        if (n > first + lo) allow_range(mask, vocab_.low_offset + lo, vocab_.low_offset + std::min(base, n - first));
         if (n == 0) return;
         const uint64_t q_max = (n - 1) / base, h_min = digits_ == 0 ? 1 : 0;  // prefixes q with q * base < n
         if (q_max < first + h_min) return;
@@ -251,6 +315,7 @@ private:
             p = {pending_[0], pending_[1], vocab_.value(t)};
         }
         SplitPhase::apply(s_, l_, r_, p);
+        ring_changed(s_), ring_changed(l_), ring_changed(r_);
         occupy(p);
         previous_ = s_;
         field_ = Field::s;
@@ -318,7 +383,10 @@ private:
     int digits_ = 0;              // how many
     std::vector<uint32_t> ring_;  // s's neighbours from the canonical start
     bool ring_boundary_ = false;
-    uint64_t pairs_ = 0;  // how many (l, r) numbers s's ring has
+    uint64_t pairs_ = 0;       // how many (l, r) numbers s's ring has
+    uint64_t least_pair_ = 0;  // the least pair number allowed after a separate skip
+    mutable std::vector<uint32_t> places_;  // each vertex's ring places (0: not known), for layout 3
+    mutable std::vector<uint32_t> scratch_ring_;
     uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
     GridPoint anchor_{};
     bool coarse_ = false;          // a block token was read: the offset within it comes next

@@ -40,6 +40,7 @@ const char* to_string(DecodeError e) {
         case DecodeError::t_off_grid: return "t_off_grid";
         case DecodeError::escape_in_reach: return "escape_in_reach";
         case DecodeError::lr_not_pair: return "lr_not_pair";
+        case DecodeError::joint_required: return "joint_required";
     }
     return "unknown";
 }

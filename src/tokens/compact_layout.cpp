@@ -34,6 +34,31 @@ void pair_places(size_t ring_size, bool boundary, uint64_t number, size_t& l_pla
     r_place = size_t((l_place + number % (m - 1) + 1) % m);
 }
 
+namespace {
+// The rank of gap g among the m - 1 gaps of m places (compact_layout.hpp), and back. With
+// d = 2g - (m - 2), the distance from the middle doubled: rank d - 1 above the middle, -d at or below it.
+uint64_t gap_rank(uint64_t g, uint64_t m) {
+    const int64_t d = 2 * int64_t(g) - (int64_t(m) - 2);
+    return uint64_t(d > 0 ? d - 1 : -d);
+}
+uint64_t gap_of_rank(uint64_t k, uint64_t m) {
+    // d is k + 1 or -k, whichever has the parity of m - 2.
+    const int64_t d = (k + 1 + m) % 2 == 0 ? int64_t(k) + 1 : -int64_t(k);
+    return uint64_t((d + int64_t(m) - 2) / 2);
+}
+}  // namespace
+
+uint64_t even_pair_number(size_t ring_size, bool boundary, size_t l_place, size_t r_place) {
+    const uint64_t m = ring_size + (boundary ? 1 : 0);
+    return gap_rank((r_place + m - l_place - 1) % m, m) * m + l_place;
+}
+
+void even_pair_places(size_t ring_size, bool boundary, uint64_t number, size_t& l_place, size_t& r_place) {
+    const uint64_t m = ring_size + (boundary ? 1 : 0);
+    l_place = size_t(number % m);
+    r_place = size_t((l_place + gap_of_rank(number / m, m) + 1) % m);
+}
+
 GridPoint anchor(const GridPoint& s, const GridPoint* l, const GridPoint* r) {
     if (!l || !r) return s;
     GridPoint a;
@@ -87,7 +112,9 @@ size_t split_end(const std::vector<Token>& tokens, size_t i, const Vocabulary& v
         ++i;
         return true;
     };
-    if (!number() || !number() || i >= n) return 0;
+    if (i < n && vocab.is_joint(tokens[i])) ++i;  // layout 3: skip and pair in one token
+    else if (!number() || !number()) return 0;
+    if (i >= n) return 0;
     if (vocab.is_coarse(tokens[i])) return i + 1 < n && vocab.is_delta(tokens[i + 1]) ? i + 2 : 0;  // block, offset
     if (vocab.is_delta(tokens[i])) return i + 1;
     for (int k = 0; k < 3; ++k, ++i)

@@ -212,7 +212,7 @@ std::vector<Token> truncate_tokens(const std::vector<Token>& tokens, const Vocab
 }
 
 ProgressiveMesh in_sequence_order(const ProgressiveMesh& pm, Scheme scheme) {
-    if (scheme != Scheme::compact) return pm;
+    if (compact_layout_of(scheme) < 2) return pm;  // layouts 2 and 3 write the batched order
     ProgressiveMesh out;
     out.base = pm.base;
     const compact::Order order = compact::batch_order(pm, compact::kBatchWindowDivisor);

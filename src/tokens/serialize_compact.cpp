@@ -52,8 +52,14 @@ std::vector<Token> serialize_compact(const ProgressiveMesh& pm, const Vocabulary
             return x == kNoIndex ? ring.size() : size_t(std::find(ring.begin(), ring.end(), x) - ring.begin());
         };
         split.clear();
-        compact::append_number(split, vocab, skips ? compact::skip_of(previous, s, mesh.positions().size()) : s);
-        compact::append_number(split, vocab, compact::pair_number(ring.size(), boundary, place(l), place(r)));
+        const uint64_t skip = skips ? compact::skip_of(previous, s, mesh.positions().size()) : s,
+                       pair = compact::pair_number(vocab, ring.size(), boundary, place(l), place(r));
+        if (compact::is_joint_pair(vocab, skip, pair)) {
+            split.push_back(compact::joint_token(vocab, skip, pair));
+        } else {
+            compact::append_number(split, vocab, skip);
+            compact::append_number(split, vocab, pair);
+        }
         const GridPoint a = compact::anchor(v.s, v.has_l ? &v.l : nullptr, v.has_r ? &v.r : nullptr);
         const compact::GridOffset d{int32_t(v.t[0]) - a[0], int32_t(v.t[1]) - a[1], int32_t(v.t[2]) - a[2]};
         const int64_t delta = compact::delta_index(vocab, d);

@@ -19,9 +19,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kFormatName[] = "pmtok.tokens";
-// Version 2 marks a file of the compact scheme's layout 2 (so 0.3.0, which reads version 1, refuses
-// it by its version rather than misreading it); every other file is written as version 1.
-constexpr int kFormatVersion = 1, kCompactFormatVersion = 2;
+// A file of compact layout 2 (compact-v2) or 3 (compact) has that version, so an older pmtok that does
+// not know the layout refuses it by its version rather than misreading it (0.3.0 reads version 1,
+// 1.0.0 versions 1 and 2); every other file is version 1.
+constexpr uint64_t kMaxFormatVersion = 3;
+uint64_t format_version(Scheme scheme) { return std::max<uint64_t>(1, compact_layout_of(scheme)); }
 
 [[noreturn]] void fail(ErrorKind kind, const std::string& name, const std::string& what) {
     throw Error(kind, name + ": " + what);
@@ -83,7 +85,7 @@ std::string json_bytes(const TokenFile& f) {
     // files unreadable).
     std::string out = "{\n";
     out += "  \"format\": \"" + std::string(kFormatName) + "\",\n";
-    const int version = f.vocab.scheme == Scheme::compact ? kCompactFormatVersion : kFormatVersion;
+    const uint64_t version = format_version(f.vocab.scheme);
     out += "  \"version\": " + std::to_string(version) + ",\n";
     out += "  \"vocabulary\": " + nlohmann::ordered_json::parse(f.vocab.to_json()).dump() + ",\n";
     // Free text from the caller: bytes that are not UTF-8 become U+FFFD rather than an exception.
@@ -124,10 +126,10 @@ TokenFile parse_json(const std::string& bytes, const std::string& name) {
     if (!j.contains("version") || !j["version"].is_number_unsigned())
         fail(ErrorKind::parse, name, "missing or invalid 'version'");
     const uint64_t version = j["version"].get<uint64_t>();
-    if (version != uint64_t(kFormatVersion) && version != uint64_t(kCompactFormatVersion))
+    if (version < 1 || version > kMaxFormatVersion)
         fail(ErrorKind::parse, name,
-             "unsupported token file version " + j["version"].dump() + " (this pmtok reads versions " +
-                 std::to_string(kFormatVersion) + " and " + std::to_string(kCompactFormatVersion) + ")");
+             "unsupported token file version " + j["version"].dump() + " (this pmtok reads versions 1 to " +
+                 std::to_string(kMaxFormatVersion) + ")");
     TokenFile f;
     if (!j.contains("vocabulary") || !j["vocabulary"].is_object()) fail(ErrorKind::parse, name, "missing 'vocabulary'");
     try {
@@ -136,10 +138,10 @@ TokenFile parse_json(const std::string& bytes, const std::string& name) {
     } catch (const Error& e) {
         fail(ErrorKind::parse, name, e.what());
     }
-    if ((version == uint64_t(kCompactFormatVersion)) != (f.vocab.scheme == Scheme::compact))
+    if (version != format_version(f.vocab.scheme))
         fail(ErrorKind::parse, name,
              "token file version " + std::to_string(version) + " does not match its vocabulary (" +
-                 to_string(f.vocab.scheme) + "): version 2 is the compact layout 2, version 1 every other");
+                 to_string(f.vocab.scheme) + "): version 3 is compact layout 3, 2 compact layout 2, 1 every other");
     if (j.contains("source")) {
         if (!j["source"].is_string()) fail(ErrorKind::parse, name, "'source' is not a string");
         f.source = j["source"].get<std::string>();

@@ -15,6 +15,7 @@ const char* to_string(Scheme scheme) {
         case Scheme::vertexregen: return "vertexregen";
         case Scheme::compact: return "compact";
         case Scheme::compact_v1: return "compact-v1";
+        case Scheme::compact_v2: return "compact-v2";
     }
     return "unknown";
 }
@@ -23,12 +24,14 @@ Scheme scheme_from_string(const std::string& name) {
     if (name == "vertexregen") return Scheme::vertexregen;
     if (name == "compact") return Scheme::compact;
     if (name == "compact-v1") return Scheme::compact_v1;
+    if (name == "compact-v2") return Scheme::compact_v2;
     throw Error(ErrorKind::invalid_argument,
-                "unknown token scheme '" + name + "' (vertexregen, compact or compact-v1)");
+                "unknown token scheme '" + name + "' (vertexregen, compact, compact-v1 or compact-v2)");
 }
 
 const std::vector<Scheme>& all_schemes() {
-    static const std::vector<Scheme> schemes{Scheme::vertexregen, Scheme::compact, Scheme::compact_v1};
+    static const std::vector<Scheme> schemes{Scheme::vertexregen, Scheme::compact, Scheme::compact_v1,
+                                             Scheme::compact_v2};
     return schemes;
 }
 
@@ -56,8 +59,17 @@ namespace {
 constexpr uint32_t kCompactDigitBase = 256;
 constexpr uint32_t kCompactDeltaRadius = 4;
 constexpr uint32_t kCompactCoarseRadius = 1;  // blocks of 9 cells: t within 13 cells of the anchor in 2 tokens (93%)
-constexpr uint32_t kCompactLayout = 2;  // the "layout" a compact vocabulary's JSON records (0.3.0's is 1)
 }  // namespace
+
+uint32_t compact_layout_of(Scheme scheme) {
+    switch (scheme) {
+        case Scheme::compact: return 3;
+        case Scheme::compact_v2: return 2;
+        case Scheme::compact_v1: return 1;
+        case Scheme::vertexregen: break;
+    }
+    return 0;
+}
 
 namespace {
 // The compact token kinds from <bos> `bos` on: coordinates, low and high digits, offsets, blocks.
@@ -77,18 +89,23 @@ Vocabulary compact_layout(Scheme scheme, uint32_t bins, Token bos) {
                     "vocabulary: the compact scheme's ids exceed 16 bits for " + std::to_string(bins) + " bins");
     v.low_offset = Token(low), v.high_offset = Token(high), v.delta_offset = Token(delta),
     v.coarse_offset = Token(coarse);
+    if (size_t(v.joint_offset()) + v.joint_count() > 65536)
+        throw Error(ErrorKind::invalid_argument,
+                    "vocabulary: the compact scheme's ids exceed 16 bits for " + std::to_string(bins) + " bins");
     v.validate();
     return v;
 }
 }  // namespace
 
-Vocabulary Vocabulary::compact(uint32_t bins) { return compact_layout(Scheme::compact, bins, 6); }
+Vocabulary Vocabulary::compact(uint32_t bins) { return compact_layout(Scheme::compact, bins, 7); }
+Vocabulary Vocabulary::compact_v2(uint32_t bins) { return compact_layout(Scheme::compact_v2, bins, 6); }
 Vocabulary Vocabulary::compact_v1(uint32_t bins) { return compact_layout(Scheme::compact_v1, bins, 5); }
 
 Vocabulary Vocabulary::for_scheme(Scheme scheme, uint32_t bins) {
     switch (scheme) {
         case Scheme::compact: return compact(bins);
         case Scheme::compact_v1: return compact_v1(bins);
+        case Scheme::compact_v2: return compact_v2(bins);
         case Scheme::vertexregen: break;
     }
     return reference(bins);
@@ -116,7 +133,8 @@ size_t Vocabulary::size() const {
                                              size_t(eos) + 1, size_t(sep) + 1, size_t(nil) + 1});
     if (!is_compact(scheme)) return special;
     return std::max<size_t>({special, size_t(low_offset) + digit_base, size_t(high_offset) + digit_base,
-                             size_t(delta_offset) + delta_count(), size_t(coarse_offset) + coarse_count()});
+                             size_t(delta_offset) + delta_count(), size_t(coarse_offset) + coarse_count(),
+                             size_t(joint_offset()) + joint_count()});
 }
 
 void Vocabulary::validate() const {
@@ -137,13 +155,18 @@ void Vocabulary::validate() const {
     if (digit_base < 2 || delta_radius < 1 || delta_radius > 15 || coarse_radius < 1 || coarse_radius > 7)
         throw Error(ErrorKind::invalid_argument,
                     "vocabulary: compact digit_base must be >= 2, delta_radius in [1, 15], coarse_radius in [1, 7]");
+    // A separate pair number after a short skip is at least joint_pairs(), which the mask checks on
+    // its first digit alone; so joint_pairs() is at most one digit, and joint_skips() too.
+    if (joint_pairs() > digit_base || joint_skips() > digit_base)
+        throw Error(ErrorKind::invalid_argument, "vocabulary: the joint tokens' sides exceed digit_base");
     // The ranges [offset, offset + length) must fit 16 bits and not overlap each other or a special id.
     const std::pair<size_t, size_t> ranges[] = {{coord_offset, bins},
                                                 {low_offset, digit_base},
                                                 {high_offset, digit_base},
                                                 {delta_offset, delta_count()},
-                                                {coarse_offset, coarse_count()}};
-    for (size_t i = 0; i < 5; ++i) {
+                                                {coarse_offset, coarse_count()},
+                                                {joint_offset(), joint_count()}};
+    for (size_t i = 0; i < 6; ++i) {
         const auto [lo, n] = ranges[i];
         if (lo + n > 65536) throw Error(ErrorKind::invalid_argument, "vocabulary: compact ids exceed 16 bits");
         for (Token t : special)
@@ -157,9 +180,10 @@ void Vocabulary::validate() const {
 
 std::string Vocabulary::to_json() const {
     nlohmann::ordered_json j;
-    // compact-v1 is written as 0.3.0 wrote it ("compact", no layout), so 0.3.0 reads it too.
+    // compact-v1 is written as 0.3.0 wrote it ("compact", no layout) and compact-v2 as 1.0.0 did
+    // ("layout": 2), so each reads them too.
     j["scheme"] = is_compact(scheme) ? "compact" : to_string(scheme);
-    if (scheme == Scheme::compact) j["layout"] = kCompactLayout;
+    if (compact_layout_of(scheme) >= 2) j["layout"] = compact_layout_of(scheme);
     j["bins"] = bins;
     j["pad"] = pad, j["bos"] = bos, j["eos"] = eos, j["sep"] = sep, j["nil"] = nil;
     j["coord_offset"] = coord_offset;
@@ -168,6 +192,8 @@ std::string Vocabulary::to_json() const {
         j["delta_radius"] = delta_radius, j["delta_offset"] = delta_offset;
         j["coarse_radius"] = coarse_radius, j["coarse_offset"] = coarse_offset;
     }
+    if (joint_count())
+        j["joint_skips"] = joint_skips(), j["joint_pairs"] = joint_pairs(), j["joint_offset"] = joint_offset();
     j["size"] = size();
     return j.dump();
 }
@@ -196,13 +222,17 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
         if (name == "vertexregen") v.scheme = Scheme::vertexregen;
         else if (name == "compact" && !j.contains("layout")) v.scheme = Scheme::compact_v1;  // 0.3.0's
         else if (name == "compact") {
-            if (!j["layout"].is_number_unsigned() || j["layout"].get<uint64_t>() != kCompactLayout)
+            const uint64_t layout = j["layout"].is_number_unsigned() ? j["layout"].get<uint64_t>() : 0;
+            if (layout == 3) v.scheme = Scheme::compact;
+            else if (layout == 2) v.scheme = Scheme::compact_v2;  // 1.0.0's
+            else
                 throw Error(ErrorKind::parse, "vocabulary: compact layout version " + j["layout"].dump() +
                                                   " is not one this pmtok reads (1, 0.3.0's, written without "
-                                                  "'layout', and " + std::to_string(kCompactLayout) + ")");
-            v.scheme = Scheme::compact;
+                                                  "'layout'; 2, 1.0.0's; and 3)");
         } else if (name == "compact-v1")
             v.scheme = Scheme::compact_v1;
+        else if (name == "compact-v2")
+            v.scheme = Scheme::compact_v2;
         else
             throw Error(ErrorKind::parse,
                         "vocabulary: unknown token scheme '" + name + "' (this pmtok reads vertexregen and compact)");
@@ -214,6 +244,15 @@ Vocabulary Vocabulary::from_json(const std::string& text) {
         field("digit_base", v.digit_base), field("low_offset", v.low_offset), field("high_offset", v.high_offset);
         field("delta_radius", v.delta_radius), field("delta_offset", v.delta_offset);
         field("coarse_radius", v.coarse_radius), field("coarse_offset", v.coarse_offset);
+    }
+    if (v.joint_count()) {  // derived from the others; a file that says otherwise is not this layout
+        uint32_t skips = 0, pairs = 0;
+        Token offset = 0;
+        field("joint_skips", skips), field("joint_pairs", pairs), field("joint_offset", offset);
+        if (skips != v.joint_skips() || pairs != v.joint_pairs() || offset != v.joint_offset())
+            throw Error(ErrorKind::parse, "vocabulary: joint tokens other than layout 3's (" +
+                                              std::to_string(v.joint_skips()) + " x " + std::to_string(v.joint_pairs()) +
+                                              " from id " + std::to_string(v.joint_offset()) + ")");
     }
     try {
         v.validate();
