@@ -2,10 +2,10 @@
 # Checks that token sequences do not depend on how pmtok was compiled (docs/format.md, "Determinism").
 # Builds variants of the library and CLI and compares, byte for byte, the `pmtok dataset` output of
 # each with the reference build's on: the bundled meshes (data/), generated meshes full of equal
-# costs (scripts/tie_meshes.py) and the dev corpus when ../shared/corpus/dev exists; at 128 and 1024
+# costs (scripts/tie_meshes.py) and the dev corpus (or every K-th mesh of it) when ../shared/corpus/dev exists; at 128 and 1024
 # bins, with --variants, and with both engines. One unit per shard, so each differing file names a mesh.
 #
-#   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus]
+#   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus] [--corpus-every K]
 #
 # Variants, each with -DNDEBUG as Release has (CGAL checks its preconditions otherwise): O0 (the
 # system compiler, -O0); and, when the CPU has FMA and clang++ exists (else skipped with a message),
@@ -13,8 +13,10 @@
 # -ffp-contract=fast appended after the library's own -ffp-contract=off, which checks that the fast
 # engine's arithmetic needs no flag (the cgal engine does, so it is not compared there).
 # --reference: the build to compare against (default <repo>/build, holding the pmtok binary); --work:
-# the variant builds and outputs (default <repo>/build-determinism). Exit 0 when everything matches,
-# 1 when a sequence differs, 2 when a build or a run fails. About 10 minutes on 2 cores.
+# the variant builds and outputs (default <repo>/build-determinism); --corpus-every K: every K-th mesh
+# of the dev corpus in sorted path order (default 1: all; CI uses 3, as check_aarch64.sh slices it).
+# Exit 0 when everything matches, 1 when a sequence differs, 2 when a build or a run fails. About 13
+# minutes on 2 cores with the whole corpus and no compiler cache, 8 of them the three builds.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -22,13 +24,15 @@ REF=$ROOT/build
 WORK=$ROOT/build-determinism
 CORPUS=${PMTOK_CORPUS_DIR:-$ROOT/../shared/corpus/dev}
 build=1
+every=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --reference) REF=$2; shift ;;
     --work) WORK=$2; shift ;;
     --no-build) build=0 ;;
     --no-corpus) CORPUS="" ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --corpus-every) every=$2; shift ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
   shift
@@ -70,7 +74,11 @@ echo "== builds done after $((SECONDS - start)) s"
 python3 "$ROOT/scripts/tie_meshes.py" "$WORK/ties"
 small=("$ROOT/data" "$WORK/ties")
 all=("${small[@]}")
-if [ -n "$CORPUS" ] && [ -d "$CORPUS" ]; then
+if [ -n "$CORPUS" ] && [ -d "$CORPUS" ] && [ "$every" -gt 1 ]; then
+  (cd "$CORPUS" && find . -name '*.obj' | LC_ALL=C sort | awk -v k="$every" 'NR % k == 1' | sed "s|^\.|$CORPUS|") >"$WORK/slice.txt"
+  all+=("@$WORK/slice.txt")
+  echo "corpus slice: $(wc -l <"$WORK/slice.txt") meshes (every ${every}-th of $CORPUS in sorted order)"
+elif [ -n "$CORPUS" ] && [ -d "$CORPUS" ]; then
   all+=("$CORPUS")
 else
   echo "skip corpus: ${CORPUS:-disabled} is absent"
