@@ -243,7 +243,8 @@ void feed(benchmark::State& state, Case* c) {
 }
 
 // Guided decoding: allowed(mask) before every token, then feed it. mask_compact runs the compact
-// scheme's sequences of the same meshes (fewer tokens, each costing more).
+// scheme's sequences of the same meshes (fewer tokens, each costing more), mask_compact_v2 1.0.0's
+// compact layout, so one run compares the layouts.
 void mask(benchmark::State& state, Case* c, pmtok::Scheme scheme = pmtok::Scheme::vertexregen) {
     use(*c);
     const auto& sequences = c->tokens(scheme);
@@ -354,6 +355,7 @@ void register_all(const std::vector<std::shared_ptr<Case>>& cases, const Options
         add("feed", 1, [c](benchmark::State& s) { feed(s, c); });
         add("mask", 1, [c](benchmark::State& s) { mask(s, c); });
         add("mask_compact", 1, [c](benchmark::State& s) { mask(s, c, pmtok::Scheme::compact); });
+        add("mask_compact_v2", 1, [c](benchmark::State& s) { mask(s, c, pmtok::Scheme::compact_v2); });
         if (c->size_class() == "1k" || c->size_class() == "data")
             add("mask_breakdown", 1, [c](benchmark::State& s) { mask_breakdown(s, c); });
     }

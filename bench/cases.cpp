@@ -57,16 +57,18 @@ const CaseSummary& Case::summary() {
     return summary_;
 }
 
+static_assert(size_t(pmtok::Scheme::compact_v2) + 1 == Case::kSchemes, "a slot per scheme");
+
 const std::vector<std::vector<pmtok::Token>>& Case::tokens(pmtok::Scheme scheme) {
-    const int k = scheme == pmtok::Scheme::compact;
+    const size_t k = size_t(scheme);
     if (encoded_) return tokens_[k];
     encoded_ = true;
     for (const pmtok::QuantizedMesh& m : meshes()) {
         const pmtok::ProgressiveMesh pm = pmtok::simplify(m, pmtok::Engine::fast);
-        for (pmtok::Scheme s : {pmtok::Scheme::vertexregen, pmtok::Scheme::compact}) {
+        for (pmtok::Scheme s : pmtok::all_schemes()) {
             pmtok::SequenceStats stats;
-            tokens_[s == pmtok::Scheme::compact].push_back(pmtok::serialize(pmtok::in_sequence_order(pm, s), vocabulary(s), 0, &stats));
-            token_count_[s == pmtok::Scheme::compact] += stats.tokens;
+            tokens_[size_t(s)].push_back(pmtok::serialize(pmtok::in_sequence_order(pm, s), vocabulary(s), 0, &stats));
+            token_count_[size_t(s)] += stats.tokens;
             if (s == pmtok::Scheme::vertexregen) vsplits_ += stats.vsplits;
         }
     }
@@ -80,15 +82,16 @@ size_t Case::vsplits() {
 
 size_t Case::token_count(pmtok::Scheme scheme) {
     tokens();
-    return token_count_[scheme == pmtok::Scheme::compact];
+    return token_count_[size_t(scheme)];
 }
 
 void Case::release() {
     meshes_ = {};
-    tokens_[0] = tokens_[1] = {};
+    for (auto& t : tokens_) t = {};
+    for (size_t& n : token_count_) n = 0;
     // The summary stays valid; a later call to meshes() reloads.
     loaded_ = encoded_ = false;
-    vsplits_ = token_count_[0] = token_count_[1] = 0;
+    vsplits_ = 0;
 }
 
 namespace {

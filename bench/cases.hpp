@@ -48,6 +48,7 @@ public:
     const CaseSummary& summary();
     size_t faces() { return summary().faces; }
 
+    static constexpr size_t kSchemes = 4;  // pmtok::all_schemes(), kept by the enum's value
     // Fast-engine token sequences of meshes(), one per mesh (encoded on first call), in a scheme.
     const std::vector<std::vector<pmtok::Token>>& tokens(pmtok::Scheme scheme = pmtok::Scheme::vertexregen);
     size_t vsplits();                                                       // over all sequences
@@ -63,8 +64,8 @@ private:
     CaseSummary summary_;
     std::vector<pmtok::QuantizedMesh> meshes_;
     bool encoded_ = false;
-    std::vector<std::vector<pmtok::Token>> tokens_[2];  // by scheme
-    size_t vsplits_ = 0, token_count_[2] = {0, 0};
+    std::vector<std::vector<pmtok::Token>> tokens_[kSchemes];
+    size_t vsplits_ = 0, token_count_[kSchemes] = {};
 };
 
 struct CaseOptions {

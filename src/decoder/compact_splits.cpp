@@ -20,6 +20,12 @@ class CompactSplits final : public SplitPhase {
 public:
     CompactSplits(const Vocabulary& vocab, const QuantizedMesh& base, GridOccupancy occupancy)
         : SplitPhase(vocab, base, std::move(occupancy)) {
+        // Each block's centre relative to the anchor, so masks and checks need no division.
+        block_steps_.resize(vocab.coarse_count());
+        for (uint32_t i = 0; i < vocab.coarse_count(); ++i) {
+            const compact::GridOffset c = compact::coarse_of(vocab, i);
+            for (int a = 0; a < 3; ++a) block_steps_[i][a] = side() * c[a];
+        }
         if (vocab.bins <= kDenseBins) {
             row_words_ = (vocab.bins + 63) / 64;
             dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_, 0);
@@ -120,20 +126,19 @@ private:
     }
 
     // The pairs of the vertex `skip` names (layout 3's joint tokens are looked up by skip before
-    // the vertex's ring is walked): from a cache of each vertex's ring places, which a split
-    // clears for the vertices whose ring it changes (s, l, r; t is new).
+    // the vertex's ring is walked): from a cache of each vertex's ring places, filled on first use
+    // for M0's vertices and renewed by each split for the vertices whose ring it changes (s, l and
+    // r) and for t, while their faces are still in the cache.
     uint64_t pairs_at_skip(uint64_t skip) const {
-        const uint32_t v = compact::vertex_of_skip(previous_, skip, mesh_.positions().size());
+        return pairs_of(compact::vertex_of_skip(previous_, skip, mesh_.positions().size()));
+    }
+    uint64_t pairs_of(uint32_t v) const {
         if (places_.size() < mesh_.positions().size()) places_.resize(mesh_.positions().size(), 0);
-        if (places_[v] == 0) {
-            bool boundary = false;
-            mesh_.ring(v, scratch_ring_, boundary);
-            places_[v] = uint32_t(scratch_ring_.size() + (boundary ? 1 : 0));
-        }
+        if (places_[v] == 0) places_[v] = mesh_.ring_places(v);
         return uint64_t(places_[v]) * (places_[v] - 1);
     }
     void ring_changed(uint32_t v) {
-        if (v != kNil && v < places_.size()) places_[v] = 0;
+        if (v != kNil && v < places_.size()) places_[v] = mesh_.ring_places(v);
     }
 
     DecodeError check_joint(uint32_t i) const {
@@ -145,14 +150,44 @@ private:
     bool separate_skip_ok(uint64_t skip) const {
         return skip >= vocab_.joint_skips() || pairs_at_skip(skip) > vocab_.joint_pairs();
     }
+    // The joint tokens of the next joint_skips() vertices, gathered in a local bit array and laid
+    // into the mask at once (32 short unaligned ranges bit by bit cost more than the rest of the
+    // vsplit's masks); and the low digits k < joint_skips() whose every pair has a joint token cleared.
     void fill_joint(uint64_t* mask) const {
-        const uint64_t skips = std::min<uint64_t>(vocab_.joint_skips(), mesh_.positions().size());
-        for (uint64_t k = 0; k < skips; ++k) {
-            const uint64_t pairs = pairs_at_skip(k);
-            const size_t first = vocab_.joint_offset() + k * vocab_.joint_pairs();
-            allow_range(mask, first, first + std::min<uint64_t>(pairs, vocab_.joint_pairs()));
-            if (pairs <= vocab_.joint_pairs()) forbid(mask, Token(vocab_.low_offset + k));
+        const uint64_t n = mesh_.positions().size(), skips = std::min<uint64_t>(vocab_.joint_skips(), n);
+        const uint32_t side = vocab_.joint_pairs();  // at most the digit base; a lane may cross a word
+        uint64_t joint[kMaxJointWords];
+        const size_t words = (vocab_.joint_count() + 63) / 64;
+        std::fill(joint, joint + words + 1, 0);
+        uint64_t alone = 0;  // bit k: skip k may be written as a number (its vertex has more pairs)
+        uint32_t v = compact::vertex_of_skip(previous_, 0, n);  // then one up per skip (no division)
+        for (uint64_t k = 0; k < skips; ++k, v = v + 1 == n ? 0 : v + 1) {
+            const uint64_t pairs = pairs_of(v);
+            alone |= uint64_t(pairs > side) << k;
+            const uint64_t count = std::min<uint64_t>(pairs, side), at = k * side;
+            const uint64_t lane = count >= 64 ? ~uint64_t(0) : (uint64_t(1) << count) - 1;
+            joint[at >> 6] |= lane << (at & 63);
+            if ((at & 63) + count > 64) joint[(at >> 6) + 1] |= lane >> (64 - (at & 63));
         }
+        or_words(mask, vocab_.joint_offset(), joint, words);
+        const uint64_t written = skips >= 64 ? ~uint64_t(0) : (uint64_t(1) << skips) - 1;
+        and_not_word(mask, vocab_.low_offset, written & ~alone);
+    }
+    static constexpr size_t kMaxJointWords = 64 * 64 / 64 + 1;  // sides of at most 64 (Vocabulary::validate)
+    // mask |= bits (nwords words) shifted to start at bit `at`; bits past the vocabulary are 0, so a
+    // word past the mask is never written.
+    static void or_words(uint64_t* mask, size_t at, const uint64_t* bits, size_t nwords) {
+        const size_t w = at >> 6, off = at & 63;
+        for (size_t i = 0; i < nwords; ++i) {
+            mask[w + i] |= bits[i] << off;
+            if (off && (bits[i] >> (64 - off))) mask[w + i + 1] |= bits[i] >> (64 - off);
+        }
+    }
+    // Clears the set bits of `bits` (one word) shifted to start at bit `at`.
+    static void and_not_word(uint64_t* mask, size_t at, uint64_t bits) {
+        const size_t w = at >> 6, off = at & 63;
+        mask[w] &= ~(bits << off);
+        if (off && (bits >> (64 - off))) mask[w + 1] &= ~(bits >> (64 - off));
     }
 
     // ---- occupancy as bits -------------------------------------------------------------------
@@ -226,8 +261,8 @@ private:
     int32_t reach() const { return fine() + side() * int32_t(vocab_.coarse_radius); }
     Centre anchor() const { return {anchor_[0], anchor_[1], anchor_[2]}; }
     Centre block_centre(Token t) const {
-        const compact::GridOffset c = compact::coarse_of(vocab_, t - vocab_.coarse_offset);
-        return {anchor_[0] + side() * c[0], anchor_[1] + side() * c[1], anchor_[2] + side() * c[2]};
+        const Centre& step = block_steps_[t - vocab_.coarse_offset];
+        return {anchor_[0] + step[0], anchor_[1] + step[1], anchor_[2] + step[2]};
     }
     uint32_t column_in(const Box& b, uint16_t x, uint16_t y) const {  // occupied cells of column (x, y) in b's z range
         uint32_t k = 0;
@@ -315,7 +350,10 @@ private:
             p = {pending_[0], pending_[1], vocab_.value(t)};
         }
         SplitPhase::apply(s_, l_, r_, p);
-        ring_changed(s_), ring_changed(l_), ring_changed(r_);
+        if (vocab_.joint_count()) {
+            places_.resize(mesh_.positions().size(), 0);
+            ring_changed(s_), ring_changed(l_), ring_changed(r_), ring_changed(uint32_t(places_.size() - 1));
+        }
         occupy(p);
         previous_ = s_;
         field_ = Field::s;
@@ -326,7 +364,8 @@ private:
 
     // The offset token of d, which has one (within the radius).
     Token delta_token(int32_t dx, int32_t dy, int32_t dz) const {
-        return Token(vocab_.delta_offset + compact::delta_index(vocab_, {dx, dy, dz}));
+        const int32_t r = fine(), n = side();
+        return Token(vocab_.delta_offset + ((dx + r) * n + (dy + r)) * n + (dz + r));
     }
 
     // The offset tokens from `centre` whose cells are on the grid and free.
@@ -376,6 +415,7 @@ private:
             for (int32_t z = reach_box.lo[2]; z <= reach_box.hi[2]; ++z) forbid(mask, vocab_.coord(uint16_t(z)));
     }
 
+    std::vector<Centre> block_steps_;  // by block token index
     const bool skips_ = compact::writes_skips(vocab_);
     uint32_t previous_ = compact::kNoPrevious;  // the last split's s, for the next skip
     Field field_ = Field::s;
@@ -386,7 +426,6 @@ private:
     uint64_t pairs_ = 0;       // how many (l, r) numbers s's ring has
     uint64_t least_pair_ = 0;  // the least pair number allowed after a separate skip
     mutable std::vector<uint32_t> places_;  // each vertex's ring places (0: not known), for layout 3
-    mutable std::vector<uint32_t> scratch_ring_;
     uint32_t s_ = kNil, l_ = kNil, r_ = kNil;
     GridPoint anchor_{};
     bool coarse_ = false;          // a block token was read: the offset within it comes next

@@ -10,11 +10,20 @@ namespace pmtok {
 
 inline void allow(uint64_t* mask, Token t) { mask[t >> 6] |= uint64_t(1) << (t & 63); }
 inline void forbid(uint64_t* mask, Token t) { mask[t >> 6] &= ~(uint64_t(1) << (t & 63)); }
-// Bits [lo, hi), a word at a time.
+// Bits [lo, hi), a word at a time, the partial first and last words included (the compact mask sets
+// 32 short unaligned ranges of joint tokens per vsplit).
 inline void allow_range(uint64_t* mask, size_t lo, size_t hi) {
-    for (; lo < hi && (lo & 63); ++lo) mask[lo >> 6] |= uint64_t(1) << (lo & 63);
-    for (; lo + 64 <= hi; lo += 64) mask[lo >> 6] = ~uint64_t(0);
-    for (; lo < hi; ++lo) mask[lo >> 6] |= uint64_t(1) << (lo & 63);
+    if (lo >= hi) return;
+    size_t w = lo >> 6;
+    const size_t last = (hi - 1) >> 6;
+    const uint64_t head = ~uint64_t(0) << (lo & 63), tail = ~uint64_t(0) >> (63 - ((hi - 1) & 63));
+    if (w == last) {
+        mask[w] |= head & tail;
+        return;
+    }
+    mask[w++] |= head;
+    for (; w < last; ++w) mask[w] = ~uint64_t(0);
+    mask[last] |= tail;
 }
 inline void allow_coords(uint64_t* mask, const Vocabulary& vocab) {
     allow_range(mask, vocab.coord_offset, size_t(vocab.coord_offset) + vocab.bins);

@@ -114,6 +114,20 @@ uint32_t first_boundary(const std::vector<W>& ws) {
 
 }  // namespace
 
+uint32_t ReplayMesh::ring_places(uint32_t v) const {
+    static constexpr uint8_t kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};
+    const uint32_t* corners = corners_.begin(v);
+    const uint32_t n = corners_.size(v);
+    // At a border some wedge (a, v, b) has a b that starts no wedge.
+    for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t b = faces_[corners[i] / 3][kNext[corners[i] % 3]];
+        uint32_t j = 0;
+        while (j < n && faces_[corners[j] / 3][kPrev[corners[j] % 3]] != b) ++j;
+        if (j == n) return n + 2;
+    }
+    return n;
+}
+
 void ReplayMesh::ring(uint32_t v, std::vector<uint32_t>& out, bool& boundary) const {
     wedges(v, scratch_);
     out.clear();

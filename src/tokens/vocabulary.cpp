@@ -156,9 +156,10 @@ void Vocabulary::validate() const {
         throw Error(ErrorKind::invalid_argument,
                     "vocabulary: compact digit_base must be >= 2, delta_radius in [1, 15], coarse_radius in [1, 7]");
     // A separate pair number after a short skip is at least joint_pairs(), which the mask checks on
-    // its first digit alone; so joint_pairs() is at most one digit, and joint_skips() too.
-    if (joint_pairs() > digit_base || joint_skips() > digit_base)
-        throw Error(ErrorKind::invalid_argument, "vocabulary: the joint tokens' sides exceed digit_base");
+    // its first digit alone; so joint_pairs() is at most one digit, and joint_skips() too. The mask
+    // sets a vsplit's joint tokens a word of skips at a time: at most 64 of each.
+    if (joint_pairs() > std::min<uint32_t>(digit_base, 64) || joint_skips() > std::min<uint32_t>(digit_base, 64))
+        throw Error(ErrorKind::invalid_argument, "vocabulary: the joint tokens' sides exceed 64 or digit_base");
     // The ranges [offset, offset + length) must fit 16 bits and not overlap each other or a special id.
     const std::pair<size_t, size_t> ranges[] = {{coord_offset, bins},
                                                 {low_offset, digit_base},
