@@ -186,10 +186,15 @@ def build_dataset(
             submit_more()
             for future in completed:
                 index, units = futures.pop(future)
-                if future.status != "finished":
+                if future.status in ("error", "cancelled"):
                     cause = future.exception() if future.status == "error" else RuntimeError(f"the task was {future.status}")
                     raise ShardFailedError(index, index * shard_size, units, cause)
-                shard = future.result()
+                # "lost": the worker died after finishing the shard (another shard killed it); the
+                # scheduler recomputes what a client still holds, and result() waits for that.
+                try:
+                    shard = future.result()
+                except Exception as e:
+                    raise ShardFailedError(index, index * shard_size, units, e) from e
                 future.release()
                 submit_more()
                 state.shards_done += 1
