@@ -3,6 +3,7 @@
 // checked. Skipped when the corpus is absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -236,7 +237,8 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
         for (Token t : tokens) mix(uint8_t(t)), mix(uint8_t(t >> 8));
     };
     struct Totals {
-        size_t faces = 0, tokens = 0, base_tokens = 0, vsplits = 0, escapes = 0, vertexregen = 0, v1 = 0;
+        size_t faces = 0, tokens = 0, base_tokens = 0, vsplits = 0, escapes = 0, joints = 0, vertexregen = 0, v1 = 0,
+               v2 = 0;
     };
     std::map<std::string, Totals> by_source;
     size_t meshes = 0;
@@ -259,19 +261,23 @@ TEST(Corpus, CompactRoundTripsAndVertexRegenBytesAreUnchanged) {
         const std::vector<Token> old = serialize(r.progressive, v1, 0, &st1);
         const VerifyResult vo = verify_roundtrip(old, v1, r.prepared.mesh);
         const Vocabulary v2 = Vocabulary::compact_v2(r.prepared.mesh.bins);
-        mix_into(hash_v2, serialize(in_sequence_order(r.progressive, Scheme::compact_v2), v2));
+        const std::vector<Token> layout2 = serialize(in_sequence_order(r.progressive, Scheme::compact_v2), v2);
+        mix_into(hash_v2, layout2);
+        const size_t joints = size_t(std::count_if(tokens.begin(), tokens.end(), [&](Token t) { return compact.is_joint(t); }));
         EXPECT_TRUE(vo.exact) << path << ": compact-v1: " << vo.problem;
         for (const std::string& source : {fs::relative(path, dev).begin()->string(), std::string("all")}) {
             Totals& t = by_source[source];
             t.faces += st.faces, t.tokens += st.tokens, t.base_tokens += st.base_tokens();
             t.vsplits += st.vsplits, t.escapes += st.escapes, t.vertexregen += r.stats.tokens, t.v1 += st1.tokens;
+            t.v2 += layout2.size(), t.joints += joints;
         }
     }
     std::cout << "compact scheme on the dev corpus (" << meshes << " meshes), tokens / (9 * faces):\n";
     for (const auto& [source, t] : by_source)
         std::cout << "  " << source << ": compact " << double(t.tokens) / (9.0 * t.faces) << " (bits per face "
                   << double(t.tokens) / t.faces * std::log2(double(Vocabulary::compact(128).size())) << "), compact-v1 "
-                  << double(t.v1) / (9.0 * t.faces) << ", vertexregen "
+                  << double(t.v1) / (9.0 * t.faces) << ", compact-v2 " << double(t.v2) / (9.0 * t.faces)
+                  << ", joint tokens per vsplit " << double(t.joints) / std::max<size_t>(1, t.vsplits) << ", vertexregen "
                   << double(t.vertexregen) / (9.0 * t.faces) << ", escaped t " << double(t.escapes) / t.vsplits
                   << ", M0 share " << double(t.base_tokens) / t.tokens
                   << ", tokens per vsplit (with <bos> <sep> <eos>) " << double(t.tokens - t.base_tokens) / t.vsplits
