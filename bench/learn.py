@@ -27,9 +27,10 @@ scheme and seed on stdout (progress on stderr):
   fixed_width_bits_per_face, entropy_bits_per_face
                      the training-free measures of the held-out sequences (pmtok stats' keys)
 
-Steps are equal across schemes: one step costs the same for every scheme (same model, same tokens
-per step), so the step time is measured once at start-up and steps = the training share of --minutes
-/ that time, then fixed for every scheme and seed (--steps fixes it outright). The split is 90/10 by
+Steps are equal across schemes (same model, same tokens per step; only the output layer grows with
+the vocabulary): the step time is measured once at start-up with the largest vocabulary of the run,
+and steps = the training share of --minutes / that time, then fixed for every scheme and seed
+(--steps fixes it outright). The split is 90/10 by
 a hash of each mesh's path relative to the corpus; the training split also gets --variants - 1
 augmented copies of each mesh (pmtok.random_augmentation, as `pmtok dataset --variants`), the
 held-out split only the originals.
@@ -65,6 +66,10 @@ import pmtok.torch as pt  # noqa: E402
 # The pmtok scheme each benchmark scheme encodes with (meshxl is built from vertexregen's M0 order).
 PMTOK_SCHEME = {"vertexregen": "vertexregen", "compact": "compact", "compact-v2": "compact-v2",
                 "compact-v1": "compact-v1", "meshxl": "vertexregen"}
+
+# meshxl's ids: the reference (vertexregen) vocabulary's, whose <bos> <eos> <sep> and coordinate
+# offset do not depend on bins.
+REFERENCE = pmtok.Vocabulary(128)
 
 # The one model (fixed: change them only for every scheme at once).
 WIDTH, DEPTH, HEADS, CONTEXT, BATCH = 64, 3, 2, 128, 16  # BATCH x CONTEXT tokens per step
@@ -115,8 +120,8 @@ def meshxl_tokens(grid_vertices, faces):
     f = rank[np.asarray(faces, dtype=np.int64)]
     f = np.stack([np.roll(row, -int(np.argmin(row))) for row in f]) if len(f) else f.reshape(0, 3)
     f = f[np.lexsort((f[:, 2], f[:, 1], f[:, 0]))]
-    coords = v[order][f].reshape(-1) + pmtok.COORD_OFFSET
-    return np.concatenate([[pmtok.BOS], coords, [pmtok.EOS]]).astype(np.int64)
+    coords = v[order][f].reshape(-1) + REFERENCE.coord_offset
+    return np.concatenate([[REFERENCE.bos], coords, [REFERENCE.eos]]).astype(np.int64)
 
 
 def encode_one(path, variant, seed, bins, schemes):
@@ -277,12 +282,12 @@ def sample_validity(model, scheme, bins, count, seed):
         samples = pt.sample(model, count, CONTEXT, bins=bins, guided=False, generator=generator)
         valid = 0
         for s in samples:
-            body = s[1:-1] if s[-1] == pmtok.EOS else s[1:]
+            body = s[1:-1] if s[-1] == REFERENCE.eos else s[1:]
             coords = body[: len(body) // 9 * 9]
-            if len(coords) == 0 or not np.all((coords >= pmtok.COORD_OFFSET) & (coords < pmtok.COORD_OFFSET + bins)):
+            if len(coords) == 0 or not np.all((coords >= REFERENCE.coord_offset) & (coords < REFERENCE.coord_offset + bins)):
                 continue
             try:
-                pmtok.decode(np.concatenate([[pmtok.BOS], coords, [pmtok.SEP, pmtok.EOS]]).astype(np.uint16),
+                pmtok.decode(np.concatenate([[REFERENCE.bos], coords, [REFERENCE.sep, REFERENCE.eos]]).astype(np.uint16),
                              bins=bins)
                 valid += 1
             except pmtok.PmtokError:
@@ -308,10 +313,11 @@ def vocab_size(scheme, bins):
     return pmtok.vocabulary(bins, scheme=PMTOK_SCHEME[scheme])["size"]
 
 
-def calibrate_step_seconds():
-    """Seconds per training step of the one model (scheme-independent: same shapes), from a few steps."""
+def calibrate_step_seconds(vocabulary):
+    """Seconds per training step of the one model with the largest vocabulary of the run (its output
+    layer is the one part whose size depends on the scheme), from a few steps."""
     torch.manual_seed(0)
-    model = Model(vocab_size("vertexregen", 128))
+    model = Model(vocabulary)
     optimizer = make_optimizer(model)
     batch = torch.randint(5, 100, (BATCH, CONTEXT + 1))
     train_step(model, optimizer, batch)
@@ -411,7 +417,7 @@ def main():
 
     steps = args.steps
     if steps is None:
-        step_seconds = calibrate_step_seconds()
+        step_seconds = calibrate_step_seconds(max(vocab_size(s, args.bins) for s in schemes))
         steps = max(1, int(TRAIN_SHARE * args.minutes * 60 / step_seconds))
         log(f"learn: {step_seconds:.3f} s per step -> {steps} steps for every scheme and seed")
     for scheme in schemes:

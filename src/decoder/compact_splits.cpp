@@ -154,6 +154,7 @@ private:
     // into the mask at once (32 short unaligned ranges bit by bit cost more than the rest of the
     // vsplit's masks); and the low digits k < joint_skips() whose every pair has a joint token cleared.
     void fill_joint(uint64_t* mask) const {
+        if (!vocab_.joint_count()) return;  // layouts 1 and 2
         const uint64_t n = mesh_.positions().size(), skips = std::min<uint64_t>(vocab_.joint_skips(), n);
         const uint32_t side = vocab_.joint_pairs();  // at most the digit base; a lane may cross a word
         uint64_t joint[kMaxJointWords];
