@@ -5,7 +5,7 @@
 # costs (scripts/tie_meshes.py) and the dev corpus (or every K-th mesh of it) when ../shared/corpus/dev exists; at 128 and 1024
 # bins, with --variants, and with both engines. One unit per shard, so each differing file names a mesh.
 #
-#   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus] [--corpus-every K]
+#   scripts/check_determinism.sh [--reference BUILD] [--work DIR] [--no-build] [--no-corpus] [--corpus-every K] [--skip VARIANT]...
 #
 # Variants, each with -DNDEBUG as Release has (CGAL checks its preconditions otherwise): O0 (the
 # system compiler, -O0); and, when the CPU has FMA and clang++ exists (else skipped with a message),
@@ -14,7 +14,9 @@
 # engine's arithmetic needs no flag (the cgal engine does, so it is not compared there).
 # --reference: the build to compare against (default <repo>/build, holding the pmtok binary); --work:
 # the variant builds and outputs (default <repo>/build-determinism); --corpus-every K: every K-th mesh
-# of the dev corpus in sorted path order (default 1: all; CI uses 3, as check_aarch64.sh slices it).
+# of the dev corpus in sorted path order (default 1: all; CI uses 3, as check_aarch64.sh slices it);
+# --skip VARIANT leaves a variant out (CI skips clang-fma: clang-fma-forced is the stricter clang
+# build for the fast engine, and O0 compares the cgal engine).
 # Exit 0 when everything matches, 1 when a sequence differs, 2 when a build or a run fails. About 13
 # minutes on 2 cores with the whole corpus and no compiler cache, 8 of them the three builds.
 set -euo pipefail
@@ -25,6 +27,7 @@ WORK=$ROOT/build-determinism
 CORPUS=${PMTOK_CORPUS_DIR:-$ROOT/../shared/corpus/dev}
 build=1
 every=1
+skipped=" "
 while [ $# -gt 0 ]; do
   case "$1" in
     --reference) REF=$2; shift ;;
@@ -32,7 +35,8 @@ while [ $# -gt 0 ]; do
     --no-build) build=0 ;;
     --no-corpus) CORPUS="" ;;
     --corpus-every) every=$2; shift ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    --skip) skipped+="$2 "; shift ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
   shift
@@ -57,6 +61,13 @@ else
   chmod +x "$WORK/contract-last.sh"
   launcher[clang-fma]="" launcher[clang-fma-forced]=$WORK/contract-last.sh
 fi
+kept=()
+for v in "${variants[@]}"; do
+  [[ "$skipped" == *" $v "* ]] || kept+=("$v")
+done
+variants=("${kept[@]}")
+echo "== variants: ${variants[*]}"
+[ "$skipped" = " " ] || echo "== skipped:$skipped"
 for v in "${variants[@]}"; do
   if [ "$build" = 1 ]; then
     echo "== build $v: ${cxx[$v]} ${flags[$v]}${launcher[$v]:+ (then -ffp-contract=fast)}"
@@ -105,6 +116,7 @@ for c in "${configs[@]}"; do
     [[ " $skip " == *" $v "* ]] && continue
     compared+=("$v")
   done
+  [ ${#compared[@]} -gt 0 ] || { echo "$name: no variant of this run compares it"; continue; }
   for b in reference "${compared[@]}"; do
     bin=$WORK/$b/pmtok
     [ "$b" = reference ] && bin=$REF/pmtok
