@@ -26,6 +26,7 @@ public:
             const compact::GridOffset c = compact::coarse_of(vocab, i);
             for (int a = 0; a < 3; ++a) block_steps_[i][a] = side() * c[a];
         }
+        if (vocab.joint_count()) places_.assign(mesh_.positions().size(), 0);  // kept sized by advance_t
         if (vocab.bins <= kDenseBins) {
             row_words_ = (vocab.bins + 63) / 64;
             dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_, 0);
@@ -133,7 +134,6 @@ private:
         return pairs_of(compact::vertex_of_skip(previous_, skip, mesh_.positions().size()));
     }
     uint64_t pairs_of(uint32_t v) const {
-        if (places_.size() < mesh_.positions().size()) places_.resize(mesh_.positions().size(), 0);
         if (places_[v] == 0) places_[v] = mesh_.ring_places(v);
         return uint64_t(places_[v]) * (places_[v] - 1);
     }
@@ -170,20 +170,11 @@ private:
             joint[at >> 6] |= lane << (at & 63);
             if ((at & 63) + count > 64) joint[(at >> 6) + 1] |= lane >> (64 - (at & 63));
         }
-        or_words(mask, vocab_.joint_offset(), joint, words);
+        for (size_t i = 0; i < words; ++i) or_bits(mask, vocab_.joint_offset() + 64 * i, joint[i]);
         const uint64_t written = skips >= 64 ? ~uint64_t(0) : (uint64_t(1) << skips) - 1;
         and_not_word(mask, vocab_.low_offset, written & ~alone);
     }
     static constexpr size_t kMaxJointWords = 64 * 64 / 64 + 1;  // sides of at most 64 (Vocabulary::validate)
-    // mask |= bits (nwords words) shifted to start at bit `at`; bits past the vocabulary are 0, so a
-    // word past the mask is never written.
-    static void or_words(uint64_t* mask, size_t at, const uint64_t* bits, size_t nwords) {
-        const size_t w = at >> 6, off = at & 63;
-        for (size_t i = 0; i < nwords; ++i) {
-            mask[w + i] |= bits[i] << off;
-            if (off && (bits[i] >> (64 - off))) mask[w + i + 1] |= bits[i] >> (64 - off);
-        }
-    }
     // Clears the set bits of `bits` (one word) shifted to start at bit `at`.
     static void and_not_word(uint64_t* mask, size_t at, uint64_t bits) {
         const size_t w = at >> 6, off = at & 63;

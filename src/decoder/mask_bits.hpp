@@ -10,8 +10,7 @@ namespace pmtok {
 
 inline void allow(uint64_t* mask, Token t) { mask[t >> 6] |= uint64_t(1) << (t & 63); }
 inline void forbid(uint64_t* mask, Token t) { mask[t >> 6] &= ~(uint64_t(1) << (t & 63)); }
-// Bits [lo, hi), a word at a time, the partial first and last words included (the compact mask sets
-// 32 short unaligned ranges of joint tokens per vsplit).
+// Bits [lo, hi), a word at a time, the partial first and last words included.
 inline void allow_range(uint64_t* mask, size_t lo, size_t hi) {
     if (lo >= hi) return;
     size_t w = lo >> 6;
