@@ -74,12 +74,15 @@ void unlock_after_fork() { blocks().mutex.unlock(); }
 Blocks& blocks() {
     static Blocks* b = [] {
         Blocks* created = new Blocks;  // never destroyed: vectors may be freed during static destruction
-        // A fork in another thread before b is set waits for it in blocks(), as any caller would.
         pthread_atfork(lock_for_fork, unlock_after_fork, unlock_after_fork);
         return created;
     }();
     return *b;
 }
+// Set up at load time, before any thread: a fork in one thread while another was still setting
+// up (the fork handlers not yet registered) would leave the child's copy of the static's guard
+// taken forever, and the child's first allocate() would wait on it.
+[[maybe_unused]] const bool g_blocks_ready = (blocks(), true);
 
 void* map_block(size_t size) {
     // Over-map by one huge page, then cut the ends off so that the block starts on a 2 MiB boundary
