@@ -326,6 +326,46 @@ TEST(FastEngine, EveryCollapseKeepsTheCheaperEnd) {
 namespace pmtok {
 namespace {
 
+// ring_places() (a face count, + 2 at a border, by one XOR pass) against ring(), which walks the fan:
+// a ring has a place per neighbour, and a border ring one more for the gap. Checked for the vertices
+// each split touches, and every vertex at some levels, on meshes with and without borders.
+// Returns how many border rings it saw.
+size_t expect_ring_places_match(const QuantizedMesh& input) {
+    const ProgressiveMesh pm = simplify(input, Engine::fast);
+    ReplayMesh mesh(pm.base);
+    std::vector<uint32_t> ring;
+    bool boundary = false;
+    size_t borders = 0;
+    auto expect_at = [&](uint32_t v) {
+        mesh.ring(v, ring, boundary);
+        borders += boundary;
+        ASSERT_EQ(mesh.ring_places(v), uint32_t(ring.size() + boundary)) << "vertex " << v << " after "
+                                                                          << mesh.applied() << " splits";
+    };
+    for (uint32_t v = 0; v < mesh.positions().size(); ++v) expect_at(v);
+    for (size_t k = 0; k < pm.splits.size(); ++k) {
+        const VSplit& split = pm.splits[k];
+        const uint32_t s = mesh.find(split.s), l = split.has_l ? mesh.find(split.l) : ReplayMesh::kNil,
+                       r = split.has_r ? mesh.find(split.r) : ReplayMesh::kNil;
+        if (mesh.apply(split) != SplitError::none) {
+            ADD_FAILURE() << "split " << k << " refused";
+            return borders;
+        }
+        for (uint32_t v : {s, l, r, uint32_t(mesh.positions().size() - 1)})
+            if (v != ReplayMesh::kNil) expect_at(v);
+        if (k % 97 == 0)
+            for (uint32_t v = 0; v < mesh.positions().size(); ++v) expect_at(v);
+    }
+    return borders;
+}
+
+TEST(ReplayMesh, RingPlacesCountTheRingAndTheGapAtEveryLevel) {
+    EXPECT_GT(expect_ring_places_match(prepared(gen::grid(20), 64)), 0u);
+    EXPECT_GT(expect_ring_places_match(prepared(gen::open_fan(7), 64)), 0u);
+    expect_ring_places_match(prepared(gen::torus(30, 20), 64));
+    expect_ring_places_match(prepared(read_mesh(std::string(PMTOK_DATA_DIR) + "/bunny.obj"), 128));
+}
+
 // A list keeps its block's capacity when it shrinks: refilling it (as ReplayMesh::apply does with
 // s's corners) must not move it again, and the contents survive every move.
 TEST(CornerLists, ShrinkingKeepsTheCapacity) {

@@ -115,23 +115,26 @@ uint32_t first_boundary(const std::vector<W>& ws) {
 }  // namespace
 
 uint32_t ReplayMesh::ring_places(uint32_t v) const {
+    // In a manifold fan each inner neighbour starts one wedge (a, v, b) and ends one; at a border the
+    // first neighbour only starts one and the last only ends one. So the XOR of every wedge's a and b
+    // is zero exactly when v is inside: one pass instead of a search per wedge.
     static constexpr uint8_t kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};
     const uint32_t* corners = corners_.begin(v);
     const uint32_t n = corners_.size(v);
-    // At a border some wedge (a, v, b) has a b that starts no wedge.
+    uint32_t ends = 0;
     for (uint32_t i = 0; i < n; ++i) {
-        const uint32_t b = faces_[corners[i] / 3][kNext[corners[i] % 3]];
-        uint32_t j = 0;
-        while (j < n && faces_[corners[j] / 3][kPrev[corners[j] % 3]] != b) ++j;
-        if (j == n) return n + 2;
+        const Triangle& f = faces_[corners[i] / 3];
+        ends ^= f[kPrev[corners[i] % 3]] ^ f[kNext[corners[i] % 3]];
     }
-    return n;
+    return ends == 0 ? n : n + 2;
 }
 
 void ReplayMesh::ring(uint32_t v, std::vector<uint32_t>& out, bool& boundary) const {
     wedges(v, scratch_);
     out.clear();
-    const uint32_t first = first_boundary(scratch_);
+    uint32_t ends = 0;  // zero exactly for an inner vertex (ring_places), which needs no border search
+    for (const Wedge& w : scratch_) ends ^= w.a ^ w.b;
+    const uint32_t first = ends == 0 ? kNil : first_boundary(scratch_);
     boundary = first != kNil;
     uint32_t cur = boundary ? first : scratch_.front().a;
     for (size_t step = 0; step <= scratch_.size(); ++step) {

@@ -79,7 +79,7 @@ public:
     // the last boundary neighbour and `boundary` is set.
     void ring(uint32_t v, std::vector<uint32_t>& out, bool& boundary) const;
     // The size of v's ring plus one at a border (the compact scheme's places, the gap included):
-    // its face count, + 2 at a border. O(degree^2) reads; leaves the wedge scratch of apply() alone.
+    // its face count, + 2 at a border. O(degree) reads; leaves the wedge scratch of apply() alone.
     uint32_t ring_places(uint32_t v) const;
 
     // Validates a split given by vertex ids (l / r may be kNil) and a new position t.
