@@ -229,13 +229,16 @@ TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
     std::mt19937 rng(4242);
     const Mesh meshes[] = {gen::icosphere(1), gen::grid(5), gen::torus(8, 5), gen::open_fan(6)};
     size_t decoded = 0;
-    // compact at 128, 8, 4, 512; compact-v2 at 128 and 8; compact-v1 at 128 and 9.
-    const std::pair<Scheme, uint32_t> runs[] = {{Scheme::compact, 128},   {Scheme::compact, 8},
-                                                {Scheme::compact, 4},     {Scheme::compact, 512},
-                                                {Scheme::compact_v2, 128}, {Scheme::compact_v2, 8},
-                                                {Scheme::compact_v1, 128}, {Scheme::compact_v1, 9}};
-    for (const auto& run : runs) {
-        const Vocabulary v = Vocabulary::for_scheme(run.first, run.second);
+    // compact at 128, 8, 4, 512; compact-v2 at 128 and 8; compact-v1 at 128 and 9; and compact at
+    // 128 with wider offsets and blocks than its own, whose rows span more words and chunks.
+    Vocabulary wide = Vocabulary::compact(128);
+    wide.delta_radius = 6, wide.coarse_radius = 2;
+    wide.coarse_offset = Token(wide.delta_offset + wide.delta_count());
+    wide.validate();
+    const Vocabulary runs[] = {Vocabulary::compact(128),    Vocabulary::compact(8),     Vocabulary::compact(4),
+                               Vocabulary::compact(512),    Vocabulary::compact_v2(128), Vocabulary::compact_v2(8),
+                               Vocabulary::compact_v1(128), Vocabulary::compact_v1(9),  wide};
+    for (const Vocabulary& v : runs) {
         const uint32_t bins = v.bins;
         size_t walks = 0;
         for (const Mesh& m : meshes) {

@@ -29,7 +29,11 @@ public:
         if (vocab.joint_count()) places_.assign(mesh_.positions().size(), 0);  // kept sized by advance_t
         if (vocab.bins <= kDenseBins) {
             row_words_ = (vocab.bins + 63) / 64;
-            dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_, 0);
+            dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_ + 1, 0);  // + 1: see row_bits
+            while ((vocab.bins - 1) >> chunk_shift_ >= 16) ++chunk_shift_;
+            chunk_count_ = ((vocab.bins - 1) >> chunk_shift_) + 1;
+            chunk_rows_.assign(size_t(vocab.bins) * chunk_count_ * row_words_ + 1, 0);
+            row_chunks_.assign(size_t(vocab.bins) * vocab.bins, 0);
             for (const GridPoint& p : mesh_.positions()) occupy(p);
         }
     }
@@ -128,8 +132,8 @@ private:
 
     // The pairs of the vertex `skip` names (layout 3's joint tokens are looked up by skip before
     // the vertex's ring is walked): from a cache of each vertex's ring places, filled on first use
-    // for M0's vertices and renewed by each split for the vertices whose ring it changes (s, l and
-    // r) and for t, while their faces are still in the cache.
+    // and renewed by each split for the vertices whose ring it changes (s, l and r) and for t, while
+    // their faces are still in the cache (most are soon among the next splits' skips).
     uint64_t pairs_at_skip(uint64_t skip) const {
         return pairs_of(compact::vertex_of_skip(previous_, skip, mesh_.positions().size()));
     }
@@ -138,7 +142,7 @@ private:
         return uint64_t(places_[v]) * (places_[v] - 1);
     }
     void ring_changed(uint32_t v) {
-        if (v != kNil && v < places_.size()) places_[v] = mesh_.ring_places(v);
+        if (v != kNil) places_[v] = mesh_.ring_places(v);
     }
 
     DecodeError check_joint(uint32_t i) const {
@@ -150,31 +154,28 @@ private:
     bool separate_skip_ok(uint64_t skip) const {
         return skip >= vocab_.joint_skips() || pairs_at_skip(skip) > vocab_.joint_pairs();
     }
-    // The joint tokens of the next joint_skips() vertices, gathered in a local bit array and laid
-    // into the mask at once (32 short unaligned ranges bit by bit cost more than the rest of the
-    // vsplit's masks); and the low digits k < joint_skips() whose every pair has a joint token cleared.
+    // The joint tokens of the next joint_skips() vertices: skip k's pairs below joint_pairs() are
+    // the lane of bits from k * joint_pairs(), gathered a mask word at a time (short unaligned
+    // ranges bit by bit cost more than the rest of the vsplit's masks); and the low digits
+    // k < joint_skips() whose every pair has a joint token cleared.
     void fill_joint(uint64_t* mask) const {
         if (!vocab_.joint_count()) return;  // layouts 1 and 2
         const uint64_t n = mesh_.positions().size(), skips = std::min<uint64_t>(vocab_.joint_skips(), n);
-        const uint32_t side = vocab_.joint_pairs();  // at most the digit base; a lane may cross a word
-        uint64_t joint[kMaxJointWords];
-        const size_t words = (vocab_.joint_count() + 63) / 64;
-        std::fill(joint, joint + words + 1, 0);
+        const uint32_t side = vocab_.joint_pairs();  // at most 64 (Vocabulary::validate)
+        const uint64_t full_lane = side == 64 ? ~uint64_t(0) : (uint64_t(1) << side) - 1;
         uint64_t alone = 0;  // bit k: skip k may be written as a number (its vertex has more pairs)
-        uint32_t v = compact::vertex_of_skip(previous_, 0, n);  // then one up per skip (no division)
-        for (uint64_t k = 0; k < skips; ++k, v = v + 1 == n ? 0 : v + 1) {
-            const uint64_t pairs = pairs_of(v);
-            alone |= uint64_t(pairs > side) << k;
-            const uint64_t count = std::min<uint64_t>(pairs, side), at = k * side;
-            const uint64_t lane = count >= 64 ? ~uint64_t(0) : (uint64_t(1) << count) - 1;
-            joint[at >> 6] |= lane << (at & 63);
-            if ((at & 63) + count > 64) joint[(at >> 6) + 1] |= lane >> (64 - (at & 63));
+        {
+            MaskWriter lanes(mask, vocab_.joint_offset());
+            uint32_t v = compact::vertex_of_skip(previous_, 0, n);  // then one up per skip (no division)
+            for (uint64_t k = 0; k < skips; ++k, v = v + 1 == n ? 0 : v + 1) {
+                const uint64_t pairs = pairs_of(v);
+                alone |= uint64_t(pairs > side) << k;
+                lanes.push(pairs >= side ? full_lane : (uint64_t(1) << pairs) - 1, side);
+            }
         }
-        for (size_t i = 0; i < words; ++i) or_bits(mask, vocab_.joint_offset() + 64 * i, joint[i]);
         const uint64_t written = skips >= 64 ? ~uint64_t(0) : (uint64_t(1) << skips) - 1;
         and_not_word(mask, vocab_.low_offset, written & ~alone);
     }
-    static constexpr size_t kMaxJointWords = 64 * 64 / 64 + 1;  // sides of at most 64 (Vocabulary::validate)
     // Clears the set bits of `bits` (one word) shifted to start at bit `at`.
     static void and_not_word(uint64_t* mask, size_t at, uint64_t bits) {
         const size_t w = at >> 6, off = at & 63;
@@ -184,27 +185,44 @@ private:
 
     // ---- occupancy as bits -------------------------------------------------------------------
     // Up to 256 bins the offsets' mask reads a bit per cell: each (x, y) column is a row of words
-    // (at most 2 MiB a decoder); above, it looks the columns up in the occupancy index.
+    // (at most 2 MiB a decoder); above, it looks the columns up in the occupancy index. A box near
+    // a surface has a vertex in few of its rows, and a block's first row rarely has one: they are
+    // found in two summaries, each at least 8 times smaller, by the (at most 16) chunks of z that
+    // hold a vertex. For each plane x and chunk, the rows y with a vertex in it, as bits like a
+    // row's (for the offsets); and for each row, its chunks with a vertex, a bit each (the blocks).
     static constexpr uint32_t kDenseBins = 256;
     const uint64_t* row(int32_t x, int32_t y) const {
         return dense_.data() + (size_t(x) * vocab_.bins + size_t(y)) * row_words_;
     }
+    const uint64_t* rows_with(int32_t x, uint32_t chunk) const {
+        return chunk_rows_.data() + (size_t(x) * chunk_count_ + chunk) * row_words_;
+    }
+    // The rows y0 .. y0 + ny - 1 of plane x that may have a vertex in z0 .. z0 + nz - 1 (a bit each).
+    uint64_t rows_near(int32_t x, int32_t y0, int32_t ny, int32_t z0, int32_t nz) const {
+        uint64_t ys = 0;
+        for (uint32_t k = uint32_t(z0) >> chunk_shift_; k <= uint32_t(z0 + nz - 1) >> chunk_shift_; ++k)
+            ys |= row_bits(rows_with(x, k), y0, ny);
+        return ys;
+    }
+    // The bits of the chunks that cells z0 .. z0 + n - 1 (n > 0) fall in.
+    uint32_t chunks_of(int32_t z0, int32_t n) const {
+        const uint32_t lo = uint32_t(z0) >> chunk_shift_, hi = uint32_t(z0 + n - 1) >> chunk_shift_;
+        return ((2u << hi) - 1) & ~((1u << lo) - 1);
+    }
     void occupy(const GridPoint& p) {
         if (dense_.empty()) return;
+        row_chunks_[size_t(p[0]) * vocab_.bins + p[1]] |= uint16_t(1u << (p[2] >> chunk_shift_));
         uint64_t* r = dense_.data() + (size_t(p[0]) * vocab_.bins + p[1]) * row_words_;
         r[p[2] >> 6] |= uint64_t(1) << (p[2] & 63);
+        uint64_t* c = chunk_rows_.data() + (size_t(p[0]) * chunk_count_ + (p[2] >> chunk_shift_)) * row_words_;
+        c[p[1] >> 6] |= uint64_t(1) << (p[1] & 63);
     }
-    // Bits z0 .. z0 + n - 1 of a row (n at most 2 * 15 + 1).
+    // Bits z0 .. z0 + n - 1 of a row (n at most 2 * 15 + 1, z0 + n at most bins). Word w + 1 is
+    // read even when no bit of it is wanted: it is then the next row's, or dense_'s last word, spare.
     static uint64_t row_bits(const uint64_t* r, int32_t z0, int32_t n) {
         const int32_t w = z0 >> 6, off = z0 & 63;
-        uint64_t v = r[w] >> off;
-        if (off + n > 64) v |= r[w + 1] << (64 - off);
+        const uint64_t v = (r[w] >> off) | (r[w + 1] << 1 << (63 - off));
         return v & ((uint64_t(1) << n) - 1);
-    }
-    static void or_bits(uint64_t* mask, size_t at, uint64_t bits) {
-        const size_t w = at >> 6, off = at & 63;
-        mask[w] |= bits << off;
-        if (off && (bits >> (64 - off))) mask[w + 1] |= bits >> (64 - off);
     }
 
     // ---- numbers -----------------------------------------------------------------------------
@@ -262,9 +280,8 @@ private:
         return k;
     }
 
-    // A free cell out of reach exists in plane x / column (x, y): the escape may go on.
-    bool escape_x_ok(uint16_t x) const {
-        const Box b = box(anchor(), reach());
+    // A free cell out of reach (of the box b) exists in plane x / column (x, y): the escape may go on.
+    bool escape_x_ok(uint16_t x, const Box& b) const {
         const uint64_t cells = uint64_t(vocab_.bins) * vocab_.bins, taken = occupancy_.in_plane(x);
         const uint64_t in_box = b.has(0, x) ? uint64_t(b.span(1)) * b.span(2) : 0;
         if (taken + in_box < cells) return true;
@@ -273,26 +290,64 @@ private:
             for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) taken_in_box += column_in(b, x, uint16_t(y));
         return cells - in_box > taken - taken_in_box;
     }
-    bool escape_y_ok(uint16_t x, uint16_t y) const {
-        const Box b = box(anchor(), reach());
+    bool escape_y_ok(uint16_t x, uint16_t y, const Box& b) const {
         const uint64_t taken = occupancy_.in_column(x, y),
                        in_box = b.has(0, x) && b.has(1, y) ? uint64_t(b.span(2)) : 0;
         if (taken + in_box < vocab_.bins) return true;
         return vocab_.bins - in_box > taken - (in_box ? column_in(b, x, y) : 0);
     }
     // Some cell within `fine` of c is on the grid and free: the block's token may be followed by an offset.
-    bool block_has_free(const Centre& c) const {
-        const Box b = box(c, fine());
+    bool block_has_free(const Centre& c) const { return has_free(box(c, fine())); }
+    bool has_free(const Box& b) const {
         if (b.empty()) return false;
         const int32_t n = b.span(2);
         for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x)
             for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) {
-                if (!dense_.empty() ? (~row_bits(row(x, y), b.lo[2], n) & ((uint64_t(1) << n) - 1)) != 0
+                if (!dense_.empty() ? row_bits(row(x, y), b.lo[2], n) != (uint64_t(1) << n) - 1
                                     : column_in(b, uint16_t(x), uint16_t(y)) < uint32_t(n))
                     return true;
             }
         return false;
     }
+    // The block tokens whose blocks have a free cell. A block's box is, on each axis, one of
+    // 2 * coarse_radius + 1 spans around the anchor, clipped once here; blocks come in token order
+    // (x, y, z of c, the centre skipped). Nearly always a box's first row has a free cell, and the
+    // blocks of one (x, y) share that row; has_free() looks further.
+    void allow_blocks(uint64_t* mask) const {
+        Span spans[3][2 * kMaxCoarseRadius + 1];
+        const int32_t radius = int32_t(vocab_.coarse_radius), last = int32_t(vocab_.bins) - 1, k_max = 2 * radius;
+        for (int a = 0; a < 3; ++a)
+            for (int32_t k = 0; k <= k_max; ++k) {
+                const int32_t c = anchor_[a] + side() * (k - radius);
+                spans[a][k] = {std::max(0, c - fine()), std::min(last, c + fine())};
+            }
+        uint32_t z_chunks[2 * kMaxCoarseRadius + 1];  // per z span: its chunks, 0 when off the grid
+        for (int32_t k = 0; k <= k_max; ++k) {
+            const Span& z = spans[2][k];
+            z_chunks[k] = z.lo <= z.hi ? chunks_of(z.lo, z.hi - z.lo + 1) : 0;
+        }
+        MaskWriter blocks(mask, vocab_.coarse_offset);
+        for (int32_t kx = 0; kx <= k_max; ++kx)
+            for (int32_t ky = 0; ky <= k_max; ++ky) {
+                const Span &sx = spans[0][kx], &sy = spans[1][ky];
+                const bool rows = !dense_.empty() && sx.lo <= sx.hi && sy.lo <= sy.hi;
+                const uint32_t chunks = rows ? row_chunks_[size_t(sx.lo) * vocab_.bins + size_t(sy.lo)] : 0;
+                for (int32_t kz = 0; kz <= k_max; ++kz) {
+                    if (kx == radius && ky == radius && kz == radius) continue;  // c = 0 has no token
+                    const Span& sz = spans[2][kz];
+                    const int32_t n = sz.hi - sz.lo + 1;
+                    bool free = rows && z_chunks[kz] &&
+                                (!(chunks & z_chunks[kz]) ||
+                                 row_bits(row(sx.lo, sy.lo), sz.lo, n) != (uint64_t(1) << n) - 1);
+                    if (!free) free = has_free(Box{{sx.lo, sy.lo, sz.lo}, {sx.hi, sy.hi, sz.hi}});
+                    blocks.push(free, 1);
+                }
+            }
+    }
+    struct Span {
+        int32_t lo, hi;
+    };
+    static constexpr int32_t kMaxCoarseRadius = 7;  // Vocabulary::validate
 
     DecodeError check_t(Token t) const {
         if (!coarse_ && tk_ == 0 && vocab_.is_coarse(t)) {
@@ -314,8 +369,9 @@ private:
         if (coarse_ || !vocab_.is_coord(t)) return DecodeError::unexpected_token;
         const uint16_t c = vocab_.value(t);
         switch (tk_) {
-            case 0: return escape_x_ok(c) ? DecodeError::none : DecodeError::t_occupied;
-            case 1: return escape_y_ok(pending_[0], c) ? DecodeError::none : DecodeError::t_occupied;
+            case 0: return escape_x_ok(c, box(anchor(), reach())) ? DecodeError::none : DecodeError::t_occupied;
+            case 1:
+                return escape_y_ok(pending_[0], c, box(anchor(), reach())) ? DecodeError::none : DecodeError::t_occupied;
             default: {
                 const Box b = box(anchor(), reach());
                 if (b.has(0, pending_[0]) && b.has(1, pending_[1]) && b.has(2, c)) return DecodeError::escape_in_reach;
@@ -360,23 +416,37 @@ private:
         return Token(vocab_.delta_offset + ((dx + r) * n + (dy + r)) * n + (dz + r));
     }
 
-    // The offset tokens from `centre` whose cells are on the grid and free.
+    // The offset tokens from `centre` whose cells are on the grid and free: each row of the box is
+    // a run of consecutive tokens, allowed (all at once when the box is not clipped), then its
+    // vertices forbidden. The cells near a surface are mostly free: the vertices are the few.
     void allow_offsets(uint64_t* mask, const Centre& centre) const {
         const Box b = box(centre, fine());
         if (b.empty()) return;
-        const int32_t n = b.span(2);
-        for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x)
-            for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y) {
-                const int32_t dx = x - centre[0], dy = y - centre[1];
-                const Token first = delta_token(dx, dy, b.lo[2] - centre[2]);  // the row's tokens are consecutive
-                if (!dense_.empty()) {
-                    or_bits(mask, first, ~row_bits(row(x, y), b.lo[2], n) & ((uint64_t(1) << n) - 1));
-                    continue;
+        const int32_t n = b.span(2), side = this->side();
+        const bool whole = b.span(0) == side && b.span(1) == side && n == side;
+        if (whole) allow_range(mask, vocab_.delta_offset, size_t(vocab_.delta_offset) + vocab_.delta_count());
+        size_t plane = delta_token(b.lo[0] - centre[0], b.lo[1] - centre[1], b.lo[2] - centre[2]);
+        if (dense_.empty()) {
+            for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x, plane += size_t(side) * side) {
+                size_t at = plane;  // the token of cell (x, y, b.lo[2])
+                for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y, at += side) {
+                    if (!whole) allow_range(mask, at, at + size_t(n));
+                    for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
+                        if (b.has(2, z)) forbid(mask, Token(at + size_t(z - b.lo[2])));
                 }
-                allow_range(mask, first, size_t(first) + size_t(n));
-                for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
-                    if (b.has(2, z)) forbid(mask, delta_token(dx, dy, int32_t(z) - centre[2]));
             }
+            return;
+        }
+        for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x, plane += size_t(side) * side) {
+            if (!whole)
+                for (int32_t y = 0; y < b.span(1); ++y) allow_range(mask, plane + size_t(y) * side, plane + size_t(y) * side + n);
+            for (uint64_t ys = rows_near(x, b.lo[1], b.span(1), b.lo[2], n); ys; ys &= ys - 1) {
+                const int32_t dy = __builtin_ctzll(ys);
+                const size_t at = plane + size_t(dy) * side;  // the token of cell (x, b.lo[1] + dy, b.lo[2])
+                for (uint64_t taken = row_bits(row(x, b.lo[1] + dy), b.lo[2], n); taken; taken &= taken - 1)
+                    forbid(mask, Token(at + size_t(__builtin_ctzll(taken))));
+            }
+        }
     }
 
     void fill_t(uint64_t* mask) const {
@@ -384,14 +454,15 @@ private:
         const Box reach_box = box(anchor(), reach());
         if (tk_ == 0) {
             allow_offsets(mask, anchor());
-            for (uint32_t i = 0; i < vocab_.coarse_count(); ++i) {
-                const Token t = Token(vocab_.coarse_offset + i);
-                if (block_has_free(block_centre(t))) allow(mask, t);
-            }
-            // Escapes: a plane out of reach has a free cell unless it is full.
+            allow_blocks(mask);
+            // Escapes: a plane out of reach has a free cell unless it is full. While the whole mesh
+            // and the box's part of a plane fit in a plane, no plane the box meets is full.
             allow_free_x(mask);
+            const uint64_t cells = uint64_t(vocab_.bins) * vocab_.bins,
+                           in_box = uint64_t(reach_box.span(1)) * reach_box.span(2);
+            if (mesh_.positions().size() + in_box < cells) return;
             for (int32_t x = reach_box.lo[0]; x <= reach_box.hi[0]; ++x)
-                if (!escape_x_ok(uint16_t(x))) forbid(mask, vocab_.coord(uint16_t(x)));
+                if (!escape_x_ok(uint16_t(x), reach_box)) forbid(mask, vocab_.coord(uint16_t(x)));
             return;
         }
         if (tk_ == 1) {  // likewise a column out of reach unless it is full
@@ -399,7 +470,7 @@ private:
             allow_free_y(mask, x);
             if (reach_box.has(0, x))
                 for (int32_t y = reach_box.lo[1]; y <= reach_box.hi[1]; ++y)
-                    if (!escape_y_ok(x, uint16_t(y))) forbid(mask, vocab_.coord(uint16_t(y)));
+                    if (!escape_y_ok(x, uint16_t(y), reach_box)) forbid(mask, vocab_.coord(uint16_t(y)));
             return;
         }
         allow_free_z(mask, pending_[0], pending_[1]);
@@ -422,7 +493,10 @@ private:
     GridPoint anchor_{};
     bool coarse_ = false;          // a block token was read: the offset within it comes next
     Centre centre_{};              // that block's centre
-    std::vector<uint64_t> dense_;  // a bit per cell, up to kDenseBins
+    std::vector<uint64_t> dense_;       // a bit per cell, up to kDenseBins
+    std::vector<uint64_t> chunk_rows_;  // its summaries: by plane x and chunk of z,
+    std::vector<uint16_t> row_chunks_;  // and by row
+    uint32_t chunk_shift_ = 0, chunk_count_ = 0;  // a chunk is 2^chunk_shift_ cells of z
     uint32_t row_words_ = 0;
     uint16_t pending_[2] = {};  // t's escape coordinates so far
     int tk_ = 0;                // how many
