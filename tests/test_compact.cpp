@@ -232,7 +232,7 @@ TEST(CompactMask, RandomWalksMatchFeedAndStayValid) {
     // compact at 128, 8, 4, 512; compact-v2 at 128 and 8; compact-v1 at 128 and 9; and compact at
     // 128 with wider offsets and blocks than its own, whose rows span more words and chunks.
     Vocabulary wide = Vocabulary::compact(128);
-    wide.delta_radius = 6, wide.coarse_radius = 2;
+    wide.delta_radius = 5, wide.coarse_radius = 2;
     wide.coarse_offset = Token(wide.delta_offset + wide.delta_count());
     wide.validate();
     const Vocabulary runs[] = {Vocabulary::compact(128),    Vocabulary::compact(8),     Vocabulary::compact(4),

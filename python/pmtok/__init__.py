@@ -90,7 +90,8 @@ def levels(tokens, *, bins=128, every=1, scheme=None):
 
     ``every`` > 1 yields every ``every``-th level (and always the last). Each level is rebuilt from
     the previous one in time proportional to the splits in between, not to the mesh size. ``scheme``
-    is the tokens' layout ("vertexregen" or "compact"); by default token 0 names it (scheme_of).
+    is the tokens' layout ("vertexregen", "compact", "compact-v2" or "compact-v1"); by default token 0
+    names it (scheme_of).
     """
     if every < 1:
         raise ValueError("every: must be at least 1")

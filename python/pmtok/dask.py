@@ -135,7 +135,8 @@ def build_dataset(
     ``summary.json``'s ``timing``), whatever the number of workers.
 
     ``inputs`` are mesh files, directories and ``@list`` files, expanded on the client as the command
-    does (``pmtok.expand_inputs``); ``scheme`` is the token layout ("vertexregen" or "compact").
+    does (``pmtok.expand_inputs``); ``scheme`` is the token layout ("vertexregen", "compact",
+    "compact-v2" or "compact-v1").
     ``client=None`` starts a ``LocalCluster`` of ``jobs`` worker processes (default: one per core) on
     127.0.0.1. The options are ``pmtok dataset``'s (``variants`` is ``--variants``). A rerun into
     ``out`` reuses every complete shard, whether ``pmtok dataset`` or this function made it. The

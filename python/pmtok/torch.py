@@ -54,7 +54,7 @@ class GuidedLogitsProcessor:
     per row (a BatchDecoder); a row that has ended allows only <pad>. With ``max_tokens``, the mask offers
     only what can still be finished within ``max_tokens`` tokens in all, so no sequence stops inside a
     face or a vsplit (see Decoder's ``max_tokens``). ``scheme`` is the token layout the model emits
-    ("vertexregen" or "compact").
+    ("vertexregen", "compact", "compact-v2" or "compact-v1").
 
     A token the decoder refuses (a sampler that ignored the mask) raises ValueError naming the row, and
     so does a row that no token can follow: without ``max_tokens``, faces that can never become a valid

@@ -39,7 +39,8 @@ QuantizedMesh to_quantized_mesh(const py::handle& grid_vertices, const py::handl
 // ValueError otherwise.
 void set_repair(bool& on, RepairMethod& method, const py::object& repair);
 
-// The vocabulary of `scheme` ("vertexregen" or "compact") for `bins`; InvalidArgumentError otherwise.
+// The vocabulary of `scheme` (a scheme name: "vertexregen", "compact", "compact-v2", "compact-v1") for
+// `bins`; InvalidArgumentError otherwise.
 Vocabulary vocabulary_for(uint32_t bins, const std::string& scheme);
 // The vocabulary to read a finished sequence with (pmtok::vocabulary_of): scheme None takes the one
 // token 0 names; a scheme that disagrees with token 0 raises InvalidArgumentError naming both.

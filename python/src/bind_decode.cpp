@@ -186,7 +186,7 @@ that many tokens are refused, and M0 must stay a manifold after every face (docs
         .def_property_readonly("bins", [](const Decoder& d) { return d.vocabulary().bins; })
         .def_property_readonly(
             "scheme", [](const Decoder& d) { return std::string(to_string(d.vocabulary().scheme)); },
-            "'vertexregen' or 'compact': how the tokens are read.")
+            "'vertexregen', 'compact', 'compact-v2' or 'compact-v1': how the tokens are read.")
         .def(
             "mesh", [](const Decoder& d) { return mesh_tuple(d.mesh()); },
             "The current mesh (grid_vertices, faces): M0's completed faces, or the mesh after the last vsplit.")

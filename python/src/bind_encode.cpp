@@ -277,7 +277,7 @@ coordinates in [-1, 1], or the grid coordinates themselves.)doc");
         .def_readonly("times", &PyEncodeResult::times, "Seconds per stage: read, prepare, simplify, serialize.")
         .def_readonly("bins", &PyEncodeResult::bins)
         .def_readonly("engine", &PyEncodeResult::engine)
-        .def_readonly("scheme", &PyEncodeResult::scheme, "The token layout of ``tokens``: 'vertexregen' or 'compact'.")
+        .def_readonly("scheme", &PyEncodeResult::scheme, "The token layout of ``tokens``: 'vertexregen', 'compact', 'compact-v2' or 'compact-v1'.")
         .def_property_readonly(
             "progressive", [](const PyEncodeResult& r) { return ProgressiveMesh(*r.progressive); },
             "The progressive mesh (M0 and every vsplit), for levels or augmentation without simplifying again.")

@@ -20,7 +20,10 @@ class CompactSplits final : public SplitPhase {
 public:
     CompactSplits(const Vocabulary& vocab, const QuantizedMesh& base, GridOccupancy occupancy)
         : SplitPhase(vocab, base, std::move(occupancy)) {
-        // Each block's centre relative to the anchor, so masks and checks need no division.
+        // Each offset token's step and each block's centre relative to the anchor, so masks and
+        // checks need no division.
+        delta_steps_.resize(vocab.delta_count());
+        for (uint32_t i = 0; i < vocab.delta_count(); ++i) delta_steps_[i] = compact::delta_offset(vocab, i);
         block_steps_.resize(vocab.coarse_count());
         for (uint32_t i = 0; i < vocab.coarse_count(); ++i) {
             const compact::GridOffset c = compact::coarse_of(vocab, i);
@@ -204,10 +207,15 @@ private:
             ys |= row_bits(rows_with(x, k), y0, ny);
         return ys;
     }
-    // The bits of the chunks that cells z0 .. z0 + n - 1 (n > 0) fall in.
+    // The bits of the chunks that cells z0 .. z0 + n - 1 (n > 0) fall in; only with summaries.
     uint32_t chunks_of(int32_t z0, int32_t n) const {
         const uint32_t lo = uint32_t(z0) >> chunk_shift_, hi = uint32_t(z0 + n - 1) >> chunk_shift_;
         return ((2u << hi) - 1) & ~((1u << lo) - 1);
+    }
+    // Whether a vertex is at p (on the grid): a bit, or the mesh's position index above kDenseBins.
+    bool taken(const GridPoint& p) const {
+        if (dense_.empty()) return mesh_.find(p) != kNil;
+        return (row(p[0], p[1])[p[2] >> 6] >> (p[2] & 63)) & 1;
     }
     void occupy(const GridPoint& p) {
         if (dense_.empty()) return;
@@ -321,10 +329,10 @@ private:
                 const int32_t c = anchor_[a] + side() * (k - radius);
                 spans[a][k] = {std::max(0, c - fine()), std::min(last, c + fine())};
             }
-        uint32_t z_chunks[2 * kMaxCoarseRadius + 1];  // per z span: its chunks, 0 when off the grid
+        uint32_t z_chunks[2 * kMaxCoarseRadius + 1];  // per z span: its chunks; 0 off the grid or without summaries
         for (int32_t k = 0; k <= k_max; ++k) {
             const Span& z = spans[2][k];
-            z_chunks[k] = z.lo <= z.hi ? chunks_of(z.lo, z.hi - z.lo + 1) : 0;
+            z_chunks[k] = !dense_.empty() && z.lo <= z.hi ? chunks_of(z.lo, z.hi - z.lo + 1) : 0;
         }
         MaskWriter blocks(mask, vocab_.coarse_offset);
         for (int32_t kx = 0; kx <= k_max; ++kx)
@@ -357,14 +365,14 @@ private:
         }
         if (tk_ == 0 && vocab_.is_delta(t)) {
             const Centre centre = coarse_ ? centre_ : anchor();
-            const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
+            const compact::GridOffset& d = delta_steps_[t - vocab_.delta_offset];
             GridPoint p;
             for (int a = 0; a < 3; ++a) {
                 const int32_t c = centre[a] + d[a];
                 if (c < 0 || c >= int32_t(vocab_.bins)) return DecodeError::t_off_grid;
                 p[a] = uint16_t(c);
             }
-            return mesh_.find(p) == kNil ? DecodeError::none : DecodeError::t_occupied;
+            return taken(p) ? DecodeError::t_occupied : DecodeError::none;
         }
         if (coarse_ || !vocab_.is_coord(t)) return DecodeError::unexpected_token;
         const uint16_t c = vocab_.value(t);
@@ -375,7 +383,7 @@ private:
             default: {
                 const Box b = box(anchor(), reach());
                 if (b.has(0, pending_[0]) && b.has(1, pending_[1]) && b.has(2, c)) return DecodeError::escape_in_reach;
-                return mesh_.find({pending_[0], pending_[1], c}) == kNil ? DecodeError::none : DecodeError::t_occupied;
+                return taken({pending_[0], pending_[1], c}) ? DecodeError::t_occupied : DecodeError::none;
             }
         }
     }
@@ -389,7 +397,7 @@ private:
         }
         if (vocab_.is_delta(t)) {
             const Centre centre = coarse_ ? centre_ : anchor();
-            const compact::GridOffset d = compact::delta_offset(vocab_, t - vocab_.delta_offset);
+            const compact::GridOffset& d = delta_steps_[t - vocab_.delta_offset];
             for (int a = 0; a < 3; ++a) p[a] = uint16_t(centre[a] + d[a]);
         } else if (tk_ < 2) {
             pending_[tk_++] = vocab_.value(t);
@@ -478,7 +486,8 @@ private:
             for (int32_t z = reach_box.lo[2]; z <= reach_box.hi[2]; ++z) forbid(mask, vocab_.coord(uint16_t(z)));
     }
 
-    std::vector<Centre> block_steps_;  // by block token index
+    std::vector<compact::GridOffset> delta_steps_;  // by offset token index
+    std::vector<Centre> block_steps_;              // by block token index
     const bool skips_ = compact::writes_skips(vocab_);
     uint32_t previous_ = compact::kNoPrevious;  // the last split's s, for the next skip
     Field field_ = Field::s;
