@@ -29,7 +29,15 @@ public:
             const compact::GridOffset c = compact::coarse_of(vocab, i);
             for (int a = 0; a < 3; ++a) block_steps_[i][a] = side() * c[a];
         }
-        if (vocab.joint_count()) places_.assign(mesh_.positions().size(), 0);  // kept sized by advance_t
+        if (vocab.joint_count()) {
+            places_.assign(mesh_.positions().size(), 0);  // kept sized by advance_t
+            for (uint32_t m = 0; m < kLanes; ++m) {
+                const uint64_t pairs = m ? uint64_t(m) * (m - 1) : 0;
+                lane_bits_[m] = pairs >= 64 ? ~uint64_t(0) : (uint64_t(1) << pairs) - 1;
+                if (vocab.joint_pairs() < 64) lane_bits_[m] &= (uint64_t(1) << vocab.joint_pairs()) - 1;
+                lane_alone_[m] = pairs > vocab.joint_pairs();
+            }
+        }
         if (vocab.bins <= kDenseBins) {
             row_words_ = (vocab.bins + 63) / 64;
             dense_.assign(size_t(vocab.bins) * vocab.bins * row_words_ + 1, 0);  // + 1: see row_bits
@@ -164,21 +172,27 @@ private:
     void fill_joint(uint64_t* mask) const {
         if (!vocab_.joint_count()) return;  // layouts 1 and 2
         const uint64_t n = mesh_.positions().size(), skips = std::min<uint64_t>(vocab_.joint_skips(), n);
-        const uint32_t side = vocab_.joint_pairs();  // at most 64 (Vocabulary::validate)
-        const uint64_t full_lane = side == 64 ? ~uint64_t(0) : (uint64_t(1) << side) - 1;
+        const uint32_t side = vocab_.joint_pairs();
         uint64_t alone = 0;  // bit k: skip k may be written as a number (its vertex has more pairs)
         {
             MaskWriter lanes(mask, vocab_.joint_offset());
             uint32_t v = compact::vertex_of_skip(previous_, 0, n);  // then one up per skip (no division)
             for (uint64_t k = 0; k < skips; ++k, v = v + 1 == n ? 0 : v + 1) {
-                const uint64_t pairs = pairs_of(v);
-                alone |= uint64_t(pairs > side) << k;
-                lanes.push(pairs >= side ? full_lane : (uint64_t(1) << pairs) - 1, side);
+                if (places_[v] == 0) places_[v] = mesh_.ring_places(v);
+                const uint32_t m = std::min<uint32_t>(places_[v], kLanes - 1);
+                alone |= uint64_t(lane_alone_[m]) << k;
+                lanes.push(lane_bits_[m], side);
             }
         }
         const uint64_t written = skips >= 64 ? ~uint64_t(0) : (uint64_t(1) << skips) - 1;
         and_not_word(mask, vocab_.low_offset, written & ~alone);
     }
+    // By a vertex's ring places m (m * (m - 1) pairs): its lane of joint tokens, min(pairs,
+    // joint_pairs()) bits, and whether it has pairs beyond them. The last entry stands for any m
+    // that large (joint_pairs() is at most 64, below 9 * 8 pairs).
+    static constexpr uint32_t kLanes = 10;
+    uint64_t lane_bits_[kLanes] = {};
+    bool lane_alone_[kLanes] = {};
     // Clears the set bits of `bits` (one word) shifted to start at bit `at`.
     static void and_not_word(uint64_t* mask, size_t at, uint64_t bits) {
         const size_t w = at >> 6, off = at & 63;
