@@ -333,8 +333,8 @@ private:
     }
     // The block tokens whose blocks have a free cell. A block's box is, on each axis, one of
     // 2 * coarse_radius + 1 spans around the anchor, clipped once here; blocks come in token order
-    // (x, y, z of c, the centre skipped). Nearly always a box's first row has a free cell, and the
-    // blocks of one (x, y) share that row; has_free() looks further.
+    // (x, y, z of c, the centre skipped). Nearly always a box's first plane has more cells than
+    // vertices, else its first row has a free cell; has_free() looks further.
     void allow_blocks(uint64_t* mask) const {
         Span spans[3][2 * kMaxCoarseRadius + 1];
         const int32_t radius = int32_t(vocab_.coarse_radius), last = int32_t(vocab_.bins) - 1, k_max = 2 * radius;
@@ -349,22 +349,28 @@ private:
             z_chunks[k] = !dense_.empty() && z.lo <= z.hi ? chunks_of(z.lo, z.hi - z.lo + 1) : 0;
         }
         MaskWriter blocks(mask, vocab_.coarse_offset);
-        for (int32_t kx = 0; kx <= k_max; ++kx)
+        for (int32_t kx = 0; kx <= k_max; ++kx) {
+            const Span& sx = spans[0][kx];
+            // A box's part of its first plane has more cells than the whole plane has vertices:
+            // it has a free one. That settles most blocks without reading the grid.
+            const uint64_t in_plane = sx.lo <= sx.hi ? occupancy_.in_plane(uint16_t(sx.lo)) : 0;
             for (int32_t ky = 0; ky <= k_max; ++ky) {
-                const Span &sx = spans[0][kx], &sy = spans[1][ky];
-                const bool rows = !dense_.empty() && sx.lo <= sx.hi && sy.lo <= sy.hi;
-                const uint32_t chunks = rows ? row_chunks_[size_t(sx.lo) * vocab_.bins + size_t(sy.lo)] : 0;
+                const Span& sy = spans[1][ky];
+                const bool on_grid = sx.lo <= sx.hi && sy.lo <= sy.hi, rows = on_grid && !dense_.empty();
                 for (int32_t kz = 0; kz <= k_max; ++kz) {
                     if (kx == radius && ky == radius && kz == radius) continue;  // c = 0 has no token
                     const Span& sz = spans[2][kz];
                     const int32_t n = sz.hi - sz.lo + 1;
-                    bool free = rows && z_chunks[kz] &&
-                                (!(chunks & z_chunks[kz]) ||
-                                 row_bits(row(sx.lo, sy.lo), sz.lo, n) != (uint64_t(1) << n) - 1);
+                    bool free = on_grid && n > 0 && in_plane < uint64_t(sy.hi - sy.lo + 1) * uint64_t(n);
+                    if (!free)
+                        free = rows && z_chunks[kz] &&
+                               (!(row_chunks_[size_t(sx.lo) * vocab_.bins + size_t(sy.lo)] & z_chunks[kz]) ||
+                                row_bits(row(sx.lo, sy.lo), sz.lo, n) != (uint64_t(1) << n) - 1);
                     if (!free) free = has_free(Box{{sx.lo, sy.lo, sz.lo}, {sx.hi, sy.hi, sz.hi}});
                     blocks.push(free, 1);
                 }
             }
+        }
     }
     struct Span {
         int32_t lo, hi;
