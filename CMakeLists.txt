@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(pmtok VERSION 1.1.0 LANGUAGES CXX
+project(pmtok VERSION 1.1.1 LANGUAGES CXX
         DESCRIPTION "Progressive-mesh token sequences for mesh generative models")
 
 set(CMAKE_CXX_STANDARD 17)
