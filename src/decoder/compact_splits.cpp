@@ -454,12 +454,14 @@ private:
         const bool whole = b.span(0) == side && b.span(1) == side && n == side;
         if (whole) allow_range(mask, vocab_.delta_offset, size_t(vocab_.delta_offset) + vocab_.delta_count());
         size_t plane = delta_token(b.lo[0] - centre[0], b.lo[1] - centre[1], b.lo[2] - centre[2]);
-        if (dense_.empty()) {
+        if (dense_.empty()) {  // the vertices from the index: the columns present in each plane
             for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x, plane += size_t(side) * side) {
-                size_t at = plane;  // the token of cell (x, y, b.lo[2])
-                for (int32_t y = b.lo[1]; y <= b.hi[1]; ++y, at += side) {
-                    if (!whole) allow_range(mask, at, at + size_t(n));
-                    for (uint16_t z : occupancy_.column(uint16_t(x), uint16_t(y)))
+                if (!whole)
+                    for (int32_t y = 0; y < b.span(1); ++y) allow_range(mask, plane + size_t(y) * side, plane + size_t(y) * side + n);
+                for (uint16_t y : occupancy_.ys(uint16_t(x))) {
+                    if (!b.has(1, y)) continue;
+                    const size_t at = plane + size_t(y - b.lo[1]) * side;  // the token of cell (x, y, b.lo[2])
+                    for (uint16_t z : occupancy_.column(uint16_t(x), y))
                         if (b.has(2, z)) forbid(mask, Token(at + size_t(z - b.lo[2])));
                 }
             }
