@@ -148,9 +148,13 @@ private:
     uint64_t pairs_at_skip(uint64_t skip) const {
         return pairs_of(compact::vertex_of_skip(previous_, skip, mesh_.positions().size()));
     }
-    uint64_t pairs_of(uint32_t v) const {
+    uint32_t places_of(uint32_t v) const {
         if (places_[v] == 0) places_[v] = mesh_.ring_places(v);
-        return uint64_t(places_[v]) * (places_[v] - 1);
+        return places_[v];
+    }
+    uint64_t pairs_of(uint32_t v) const {
+        const uint64_t m = places_of(v);
+        return m * (m - 1);
     }
     void ring_changed(uint32_t v) {
         if (v != kNil) places_[v] = mesh_.ring_places(v);
@@ -178,8 +182,7 @@ private:
             MaskWriter lanes(mask, vocab_.joint_offset());
             uint32_t v = compact::vertex_of_skip(previous_, 0, n);  // then one up per skip (no division)
             for (uint64_t k = 0; k < skips; ++k, v = v + 1 == n ? 0 : v + 1) {
-                if (places_[v] == 0) places_[v] = mesh_.ring_places(v);
-                const uint32_t m = std::min<uint32_t>(places_[v], kLanes - 1);
+                const uint32_t m = std::min<uint32_t>(places_of(v), kLanes - 1);
                 alone |= uint64_t(lane_alone_[m]) << k;
                 lanes.push(lane_bits_[m], side);
             }
@@ -334,7 +337,8 @@ private:
     // The block tokens whose blocks have a free cell. A block's box is, on each axis, one of
     // 2 * coarse_radius + 1 spans around the anchor, clipped once here; blocks come in token order
     // (x, y, z of c, the centre skipped). Nearly always a box's first plane has more cells than
-    // vertices, else its first row has a free cell; has_free() looks further.
+    // vertices, else its first row has no vertex in the box (by the row's summary); has_free()
+    // looks cell by cell, from that row on.
     void allow_blocks(uint64_t* mask) const {
         Span spans[3][2 * kMaxCoarseRadius + 1];
         const int32_t radius = int32_t(vocab_.coarse_radius), last = int32_t(vocab_.bins) - 1, k_max = 2 * radius;
@@ -361,12 +365,10 @@ private:
                     if (kx == radius && ky == radius && kz == radius) continue;  // c = 0 has no token
                     const Span& sz = spans[2][kz];
                     const int32_t n = sz.hi - sz.lo + 1;
-                    bool free = on_grid && n > 0 && in_plane < uint64_t(sy.hi - sy.lo + 1) * uint64_t(n);
-                    if (!free)
-                        free = rows && z_chunks[kz] &&
-                               (!(row_chunks_[size_t(sx.lo) * vocab_.bins + size_t(sy.lo)] & z_chunks[kz]) ||
-                                row_bits(row(sx.lo, sy.lo), sz.lo, n) != (uint64_t(1) << n) - 1);
-                    if (!free) free = has_free(Box{{sx.lo, sy.lo, sz.lo}, {sx.hi, sy.hi, sz.hi}});
+                    const bool free =
+                        (on_grid && n > 0 && in_plane < uint64_t(sy.hi - sy.lo + 1) * uint64_t(n)) ||
+                        (rows && z_chunks[kz] && !(row_chunks_[size_t(sx.lo) * vocab_.bins + size_t(sy.lo)] & z_chunks[kz])) ||
+                        has_free(Box{{sx.lo, sy.lo, sz.lo}, {sx.hi, sy.hi, sz.hi}});
                     blocks.push(free, 1);
                 }
             }
@@ -454,27 +456,23 @@ private:
         const bool whole = b.span(0) == side && b.span(1) == side && n == side;
         if (whole) allow_range(mask, vocab_.delta_offset, size_t(vocab_.delta_offset) + vocab_.delta_count());
         size_t plane = delta_token(b.lo[0] - centre[0], b.lo[1] - centre[1], b.lo[2] - centre[2]);
-        if (dense_.empty()) {  // the vertices from the index: the columns present in each plane
-            for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x, plane += size_t(side) * side) {
-                if (!whole)
-                    for (int32_t y = 0; y < b.span(1); ++y) allow_range(mask, plane + size_t(y) * side, plane + size_t(y) * side + n);
-                for (uint16_t y : occupancy_.ys(uint16_t(x))) {
-                    if (!b.has(1, y)) continue;
-                    const size_t at = plane + size_t(y - b.lo[1]) * side;  // the token of cell (x, y, b.lo[2])
-                    for (uint16_t z : occupancy_.column(uint16_t(x), y))
-                        if (b.has(2, z)) forbid(mask, Token(at + size_t(z - b.lo[2])));
-                }
-            }
-            return;
-        }
         for (int32_t x = b.lo[0]; x <= b.hi[0]; ++x, plane += size_t(side) * side) {
             if (!whole)
                 for (int32_t y = 0; y < b.span(1); ++y) allow_range(mask, plane + size_t(y) * side, plane + size_t(y) * side + n);
-            for (uint64_t ys = rows_near(x, b.lo[1], b.span(1), b.lo[2], n); ys; ys &= ys - 1) {
-                const int32_t dy = __builtin_ctzll(ys);
-                const size_t at = plane + size_t(dy) * side;  // the token of cell (x, b.lo[1] + dy, b.lo[2])
-                for (uint64_t taken = row_bits(row(x, b.lo[1] + dy), b.lo[2], n); taken; taken &= taken - 1)
-                    forbid(mask, Token(at + size_t(__builtin_ctzll(taken))));
+            if (!dense_.empty()) {  // the rows with a vertex by the plane's summary, then their bits
+                for (uint64_t ys = rows_near(x, b.lo[1], b.span(1), b.lo[2], n); ys; ys &= ys - 1) {
+                    const int32_t dy = __builtin_ctzll(ys);
+                    const size_t at = plane + size_t(dy) * side;  // the token of cell (x, b.lo[1] + dy, b.lo[2])
+                    for (uint64_t taken = row_bits(row(x, b.lo[1] + dy), b.lo[2], n); taken; taken &= taken - 1)
+                        forbid(mask, Token(at + size_t(__builtin_ctzll(taken))));
+                }
+                continue;
+            }
+            for (uint16_t y : occupancy_.ys(uint16_t(x))) {  // the index: the columns present in the plane
+                if (!b.has(1, y)) continue;
+                const size_t at = plane + size_t(y - b.lo[1]) * side;
+                for (uint16_t z : occupancy_.column(uint16_t(x), y))
+                    if (b.has(2, z)) forbid(mask, Token(at + size_t(z - b.lo[2])));
             }
         }
     }
